@@ -1,0 +1,19 @@
+"""DualMotion: rough strokes in, character animation out.
+
+Two stages, after Peng et al. (DualMotion: Global-to-Local Casual Motion
+Design for Character Animations): a stroke on the ground retrieves the body's
+motion from a motion-capture database; strokes relative to the body retrieve
+what the head and hands do; the limbs are grafted onto the body.
+
+Layers, bottom up::
+
+    io        read BVH and CMU ASF/AMC, write BVH
+    motion    Skeleton, Motion, forward kinematics, resampling, profiles
+    database  windowed, precomputed trajectories on disk
+    sketch    cameras, strokes, Fréchet top-k retrieval
+    compose   graft limb windows onto a body window
+    evaluate  metrics and the simulated user study
+    server    FastAPI app that serves the web page in ``web``
+"""
+
+__version__ = "0.1.0"

@@ -1,0 +1,1 @@
+"""The motion core: skeletons, motions, kinematics, resampling, profiles."""
