@@ -41,7 +41,7 @@ test: setup chromium
 	$(BIN)/python -m pytest -q
 
 bench: setup
-	$(BIN)/python -m benchmarks
+	$(BIN)/python -m benchmarks $(BENCH)
 
 test-compat: setup blender
 	$(BIN)/python -m pytest -q -m compat
