@@ -18,6 +18,7 @@ from dualmotion.errors import DualMotionError
 # Pipeline order, which is also the order ``--help`` lists them in.
 COMMAND_MODULES = [
     "dualmotion.io.commands",
+    "dualmotion.server.commands",
 ]
 
 

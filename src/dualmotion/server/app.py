@@ -1,0 +1,62 @@
+"""The DualMotion web app: the page, three.js and the JSON API in one FastAPI app.
+
+>>> from fastapi.testclient import TestClient                        # doctest: +SKIP
+>>> app = create_app(Database.open_default(), tmp_path / "d.sqlite")  # doctest: +SKIP
+>>> TestClient(app).get("/api/info").json()["windows"]               # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from contextlib import asynccontextmanager
+from pathlib import Path
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+
+from dualmotion import __version__
+from dualmotion.errors import DualMotionError
+from dualmotion.server import design_routes, engine_routes
+from dualmotion.server.designs import DesignStore, NoSuchStep, StaleRevision, UnknownDesign
+from dualmotion.server.limits import BodyLimit
+from dualmotion.server.static import check_three, serve_page
+
+# Input errors the engine raises, by HTTP status; any other DualMotionError is a 422.
+STATUS = {UnknownDesign: 404, StaleRevision: 409, NoSuchStep: 409}
+
+
+def create_app(db: Any, designs_path: str | Path) -> FastAPI:
+    """The app serving ``db`` (a loaded motion database) and the designs stored at ``designs_path``."""
+    check_three()
+    store = DesignStore.open(designs_path)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI):
+        yield
+        store.close()
+
+    app = FastAPI(title="DualMotion", version=__version__, lifespan=lifespan,
+                  description="Sketch rough strokes, get character animation from real motion capture.")
+    app.state.db = db
+    app.state.designs = store
+    app.add_middleware(BodyLimit)
+    app.add_exception_handler(DualMotionError, _input_error)
+    app.add_exception_handler(RequestValidationError, _invalid_request)
+    app.include_router(engine_routes.router)
+    app.include_router(design_routes.router)
+    app.mount("/", serve_page)
+    return app
+
+
+def _input_error(request: Request, error: DualMotionError) -> JSONResponse:
+    return JSONResponse({"detail": str(error)}, status_code=STATUS.get(type(error), 422))
+
+
+def _invalid_request(request: Request, error: RequestValidationError) -> JSONResponse:
+    """One readable line per problem, e.g. ``body.points.3.0: Input should be a finite number``."""
+    problems = []
+    for e in error.errors():
+        where = ".".join(str(part) for part in e["loc"])
+        problems.append(f"{where}: {e['msg']}" if where else e["msg"])
+    return JSONResponse({"detail": "; ".join(problems)}, status_code=422)

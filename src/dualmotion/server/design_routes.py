@@ -1,0 +1,93 @@
+"""The design endpoints: list, create, step, camera, undo, redo, motion, export.
+
+Each edit returns only after the store has committed it, so the page may
+treat an answer as "saved". Edits carry the revision they were based on;
+a stale one gets 409 and the current revision in the detail.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Depends, HTTPException, Path, Request
+from fastapi.responses import Response
+
+from dualmotion.server import models
+from dualmotion.server.designs import DesignStore
+from dualmotion.server.engine_routes import BVH_RESPONSE, Db, bvh_download, composed, composed_display, window_index
+
+router = APIRouter(prefix="/api/designs")
+
+
+def design_store(request: Request) -> DesignStore:
+    return request.app.state.designs
+
+
+Store = Annotated[DesignStore, Depends(design_store)]
+DesignId = Annotated[int, Path(ge=1, le=2**62)]
+
+
+@router.get("", response_model=list[models.DesignSummary])
+def list_designs(store: Store) -> list[dict]:
+    """Every saved design, most recently edited first."""
+    return store.list()
+
+
+@router.post("", response_model=models.Design, status_code=201)
+def create_design(body: models.NewDesign, store: Store) -> dict:
+    """A new, empty design in two-stage mode."""
+    return store.create(body.name or "Untitled design", models.DesignState().model_dump_json(by_alias=True))
+
+
+@router.get("/{design_id}", response_model=models.Design)
+def get_design(design_id: DesignId, store: Store) -> dict:
+    return store.get(design_id)
+
+
+@router.post("/{design_id}/steps", response_model=models.Design)
+def add_step(design_id: DesignId, body: models.NewStep, store: Store, db: Db) -> dict:
+    """Record a new undo step (a stroke, a choice, a stage or limb switch); drops the redo branch."""
+    choice = body.state.choice()
+    if choice is not None:
+        for window in [choice.global_.window, *choice.limbs.values()]:
+            window_index(db, window)
+    return store.add_step(design_id, body.base_revision, body.label,
+                          body.state.model_dump_json(by_alias=True))
+
+
+@router.put("/{design_id}/camera", response_model=models.Design)
+def set_camera(design_id: DesignId, body: models.CameraUpdate, store: Store) -> dict:
+    """Save the page's view at once, without an undo step."""
+    return store.set_camera(design_id, body.base_revision, json.dumps(body.camera_state))
+
+
+@router.post("/{design_id}/undo", response_model=models.Design)
+def undo(design_id: DesignId, store: Store) -> dict:
+    return store.undo(design_id)
+
+
+@router.post("/{design_id}/redo", response_model=models.Design)
+def redo(design_id: DesignId, store: Store) -> dict:
+    return store.redo(design_id)
+
+
+def _choice(store: DesignStore, design_id: int) -> tuple[dict[str, Any], models.DesignChoice]:
+    design = store.get(design_id)
+    choice = models.DesignState.model_validate(design["state"]).choice()
+    if choice is None:
+        raise HTTPException(404, f"design {design_id} has no motion yet: draw where the character should go")
+    return design, choice
+
+
+@router.get("/{design_id}/motion", response_model=models.DisplayMotion)
+def design_motion(design_id: DesignId, store: Store, db: Db) -> Response:
+    """The current state's composed motion, ready to draw."""
+    return composed_display(db, _choice(store, design_id)[1])
+
+
+@router.get("/{design_id}/export.bvh", response_class=Response, responses=BVH_RESPONSE)
+def export_design(design_id: DesignId, store: Store, db: Db) -> Response:
+    """The current state's composed motion as a BVH download named after the design."""
+    design, choice = _choice(store, design_id)
+    return bvh_download(composed(db, choice), design["name"])

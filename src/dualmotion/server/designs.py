@@ -1,0 +1,265 @@
+"""Designs that are never lost: an embedded SQLite store with undo history.
+
+One row per design (name, times, revision, undo cursor, current camera) and
+one row per undo step holding a snapshot of the design's state as JSON.
+Every edit is one ``BEGIN IMMEDIATE ... COMMIT`` transaction that returns
+only after SQLite has committed it, so whatever the server acknowledged
+survives a crash. Edits name the revision they were based on; an edit of a
+stale revision is refused (:class:`StaleRevision`) instead of overwriting
+someone else's work.
+
+>>> store = DesignStore.open(tmp_path / "designs.sqlite")       # doctest: +SKIP
+>>> d = store.create("walk", '{"mode": "two-stage"}')            # doctest: +SKIP
+>>> d = store.add_step(d["id"], d["revision"], "stroke", state)  # doctest: +SKIP
+>>> store.undo(d["id"])["can_redo"]                              # doctest: +SKIP
+True
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import sqlite3
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+from dualmotion.errors import DesignError
+
+log = logging.getLogger("dualmotion.server")
+
+# 'DMDS' in the SQLite header tells our file from any other SQLite file.
+APPLICATION_ID = 0x444D4453
+SCHEMA_VERSION = 1
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS designs (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    name TEXT NOT NULL,
+    created TEXT NOT NULL,
+    updated TEXT NOT NULL,
+    revision INTEGER NOT NULL,
+    cursor INTEGER NOT NULL,
+    camera_state TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS steps (
+    design INTEGER NOT NULL REFERENCES designs(id) ON DELETE CASCADE,
+    position INTEGER NOT NULL,
+    label TEXT NOT NULL,
+    created TEXT NOT NULL,
+    state TEXT NOT NULL,
+    PRIMARY KEY (design, position)
+);
+"""
+
+
+class UnknownDesign(DesignError):
+    """No design has this id."""
+
+
+class StaleRevision(DesignError):
+    """An edit was based on an older revision than the design's current one."""
+
+    def __init__(self, design: int, base: int, current: int):
+        self.current_revision = current
+        super().__init__(f"design {design} is at revision {current}, not {base}: "
+                         f"it was changed elsewhere; reload it and edit again")
+
+
+class NoSuchStep(DesignError):
+    """Undo at the first step or redo at the last."""
+
+
+def default_path() -> Path:
+    """``$DUALMOTION_DATA/designs.sqlite``, else ``~/.local/share/dualmotion/designs.sqlite``."""
+    folder = os.environ.get("DUALMOTION_DATA") or Path.home() / ".local" / "share" / "dualmotion"
+    return Path(folder) / "designs.sqlite"
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+
+
+def _connect(path: Path) -> sqlite3.Connection:
+    """Open ``path`` as our store, creating it if empty; sqlite3.DatabaseError if it is not one."""
+    connection = sqlite3.connect(path, isolation_level=None, check_same_thread=False)
+    try:
+        if connection.execute("PRAGMA quick_check").fetchone()[0] != "ok":
+            raise sqlite3.DatabaseError("integrity check failed")
+        tables = connection.execute("SELECT count(*) FROM sqlite_master").fetchone()[0]
+        app_id = connection.execute("PRAGMA application_id").fetchone()[0]
+        if tables and app_id != APPLICATION_ID:
+            raise sqlite3.DatabaseError("it is an SQLite file of another program")
+        if connection.execute("PRAGMA journal_mode=WAL").fetchone()[0] != "wal":
+            raise sqlite3.DatabaseError("cannot use write-ahead logging")
+        # FULL: each commit reaches the disk before we answer, so an
+        # acknowledged edit survives a power cut too, not just a crash.
+        connection.execute("PRAGMA synchronous=FULL")
+        connection.execute("PRAGMA foreign_keys=ON")
+        connection.execute("PRAGMA busy_timeout=5000")
+        connection.executescript(SCHEMA)
+        connection.execute(f"PRAGMA application_id={APPLICATION_ID}")
+        connection.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+    except sqlite3.DatabaseError:
+        connection.close()
+        raise
+    return connection
+
+
+def _move_aside(path: Path) -> Path:
+    """Rename the file (and its -wal/-shm) so a fresh store can start; never delete it."""
+    stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    aside = path.with_name(f"{path.name}.corrupt-{stamp}")
+    n = 1
+    while aside.exists():
+        n += 1
+        aside = path.with_name(f"{path.name}.corrupt-{stamp}-{n}")
+    path.rename(aside)
+    # SQLite finds a database's log by its name, so the log moves with it.
+    for suffix in ("-wal", "-shm"):
+        companion = path.with_name(path.name + suffix)
+        if companion.exists():
+            companion.rename(aside.with_name(aside.name + suffix))
+    return aside
+
+
+class DesignStore:
+    """The designs in one SQLite file; safe to use from several threads."""
+
+    def __init__(self, connection: sqlite3.Connection, path: Path):
+        self._db = connection
+        self._lock = threading.Lock()
+        self.path = path
+
+    @classmethod
+    def open(cls, path: str | Path) -> DesignStore:
+        """Open (or create) the store at ``path``.
+
+        A file that is not a readable store is moved aside as
+        ``<name>.corrupt-<time>`` and a fresh store is created; the log says so.
+        """
+        path = Path(path)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise DesignError(f"cannot create the designs folder {path.parent}: {error.strerror}") from None
+        try:
+            return cls(_connect(path), path)
+        except sqlite3.DatabaseError as error:
+            if not path.exists():
+                raise DesignError(f"cannot create the designs database {path}: {error}") from None
+            reason = error
+        try:
+            aside = _move_aside(path)
+        except OSError as error:
+            raise DesignError(f"the designs database {path} is unreadable ({reason}) "
+                              f"and cannot be moved aside: {error.strerror}") from None
+        log.error("designs database %s is unreadable (%s): kept as %s, starting a fresh one",
+                  path, reason, aside)
+        try:
+            return cls(_connect(path), path)
+        except sqlite3.DatabaseError as error:
+            raise DesignError(f"cannot create the designs database {path}: {error}") from None
+
+    def close(self) -> None:
+        self._db.close()
+
+    def list(self) -> list[dict[str, Any]]:
+        """Every design, most recently edited first."""
+        with self._lock:
+            rows = self._db.execute(
+                "SELECT id, name, created, updated, revision FROM designs ORDER BY updated DESC, id DESC"
+            ).fetchall()
+        return [dict(zip(("id", "name", "created", "updated", "revision"), row)) for row in rows]
+
+    def create(self, name: str, state: str) -> dict[str, Any]:
+        """A new design whose first step is ``state`` (JSON text)."""
+        now = _now()
+        camera = json.dumps(json.loads(state).get("camera_state", {}))
+        with self._edit():
+            cursor = self._db.execute(
+                "INSERT INTO designs (name, created, updated, revision, cursor, camera_state) "
+                "VALUES (?, ?, ?, 0, 0, ?)", (name, now, now, camera))
+            design = cursor.lastrowid
+            self._db.execute("INSERT INTO steps VALUES (?, 0, 'new design', ?, ?)", (design, now, state))
+            return self._read(design)
+
+    def get(self, design: int) -> dict[str, Any]:
+        with self._lock:
+            return self._read(design)
+
+    def add_step(self, design: int, base_revision: int, label: str, state: str) -> dict[str, Any]:
+        """Record ``state`` as a new undo step after the current one; the redo branch is dropped."""
+        camera = json.dumps(json.loads(state).get("camera_state", {}))
+        with self._edit():
+            _, position = self._current(design, base_revision)
+            self._db.execute("DELETE FROM steps WHERE design = ? AND position > ?", (design, position))
+            self._db.execute("INSERT INTO steps VALUES (?, ?, ?, ?, ?)",
+                             (design, position + 1, label, _now(), state))
+            self._bump(design, cursor=position + 1, camera_state=camera)
+            return self._read(design)
+
+    def set_camera(self, design: int, base_revision: int, camera_state: str) -> dict[str, Any]:
+        """Save the page's view at once; it is not an undo step, and undo keeps it."""
+        with self._edit():
+            _, position = self._current(design, base_revision)
+            self._bump(design, cursor=position, camera_state=camera_state)
+            return self._read(design)
+
+    def undo(self, design: int) -> dict[str, Any]:
+        return self._move(design, -1)
+
+    def redo(self, design: int) -> dict[str, Any]:
+        return self._move(design, +1)
+
+    def _move(self, design: int, step: int) -> dict[str, Any]:
+        with self._edit():
+            revision, position = self._current(design)
+            last = self._db.execute("SELECT max(position) FROM steps WHERE design = ?", (design,)).fetchone()[0]
+            if not 0 <= position + step <= last:
+                raise NoSuchStep(f"design {design} has nothing to {'undo' if step < 0 else 'redo'}")
+            self._bump(design, cursor=position + step)
+            return self._read(design)
+
+    @contextmanager
+    def _edit(self) -> Iterator[None]:
+        """One write transaction: committed before the caller can answer, rolled back on error."""
+        with self._lock:
+            self._db.execute("BEGIN IMMEDIATE")
+            try:
+                yield
+            except BaseException:
+                self._db.execute("ROLLBACK")
+                raise
+            self._db.execute("COMMIT")
+
+    def _current(self, design: int, base_revision: int | None = None) -> tuple[int, int]:
+        row = self._db.execute("SELECT revision, cursor FROM designs WHERE id = ?", (design,)).fetchone()
+        if row is None:
+            raise UnknownDesign(f"no design {design}")
+        if base_revision is not None and base_revision != row[0]:
+            raise StaleRevision(design, base_revision, row[0])
+        return row
+
+    def _bump(self, design: int, cursor: int, camera_state: str | None = None) -> None:
+        self._db.execute(
+            "UPDATE designs SET revision = revision + 1, cursor = ?, updated = ?, "
+            "camera_state = coalesce(?, camera_state) WHERE id = ?",
+            (cursor, _now(), camera_state, design))
+
+    def _read(self, design: int) -> dict[str, Any]:
+        row = self._db.execute(
+            "SELECT d.id, d.name, d.created, d.updated, d.revision, d.camera_state, s.state, "
+            "d.cursor > 0, d.cursor < (SELECT max(position) FROM steps WHERE design = d.id) "
+            "FROM designs d JOIN steps s ON s.design = d.id AND s.position = d.cursor WHERE d.id = ?",
+            (design,)).fetchone()
+        if row is None:
+            raise UnknownDesign(f"no design {design}")
+        state = json.loads(row[6])
+        state["camera_state"] = json.loads(row[5])
+        return {"id": row[0], "name": row[1], "created": row[2], "updated": row[3], "revision": row[4],
+                "state": state, "can_undo": bool(row[7]), "can_redo": bool(row[8])}

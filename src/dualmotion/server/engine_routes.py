@@ -1,0 +1,148 @@
+"""The API endpoints that run the engine: database info, windows, queries,
+composition, export and reference uploads.
+
+Endpoints are plain functions, so FastAPI runs them in its thread pool: a
+query that takes a while never blocks the event loop, and other requests
+(static files, design edits) are answered meanwhile.
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+from time import perf_counter
+from typing import Annotated, Any, get_args
+
+import numpy as np
+from fastapi import APIRouter, Depends, HTTPException, Query, Request, UploadFile
+from fastapi.responses import Response
+
+from dualmotion.errors import DatabaseError
+from dualmotion.server import models
+
+router = APIRouter(prefix="/api")
+
+
+def _engine(module: str) -> Any:
+    # Until every layer has landed, an endpoint whose layer is missing says so.
+    try:
+        return importlib.import_module(module)
+    except ImportError as error:
+        raise HTTPException(503, f"{module} is not built yet ({error})") from None
+
+
+def database(request: Request) -> Any:
+    db = request.app.state.db
+    if db is None:
+        raise HTTPException(503, "no motion database is loaded yet")
+    return db
+
+
+Db = Annotated[Any, Depends(database)]
+Coordinate = Annotated[float, Query(allow_inf_nan=False, ge=-1e4, le=1e4)]
+Yaw = Annotated[float, Query(allow_inf_nan=False, ge=-1e3, le=1e3)]
+
+
+def window_index(db: Any, window_id: str) -> int:
+    """The window's row in ``db``, or 404 naming the unknown id."""
+    try:
+        return db.window_index(window_id)
+    except DatabaseError as error:
+        raise HTTPException(404, str(error)) from None
+
+
+@router.get("/info", response_model=models.Info)
+def info(db: Db) -> dict:
+    """How much the loaded database holds."""
+    return {"clips": len(db.clips), "windows": db.n_windows, "frames": int(db.com.shape[0]),
+            "fps": db.fps, "window_length": db.window_length, "skeletons": len(db.skeletons),
+            "limbs": list(get_args(models.Limb))}
+
+
+def _camera(camera: models.Camera) -> Any:
+    sketch = _engine("dualmotion.sketch")
+    return sketch.Camera.from_matrix(camera.view_projection, camera.width, camera.height)
+
+
+def _timed(search, *args, **kwargs) -> dict:
+    start = perf_counter()
+    matches = search(*args, **kwargs)
+    return {"matches": [m.to_json() for m in matches], "elapsed_ms": (perf_counter() - start) * 1000}
+
+
+@router.post("/query/global", response_model=models.QueryResult)
+def query_global(body: models.GlobalQuery, db: Db) -> dict:
+    """Top-k body windows for a stroke of the centre of mass on the ground."""
+    sketch = _engine("dualmotion.sketch")
+    return _timed(sketch.query_global, db, np.asarray(body.points), _camera(body.camera),
+                  space=body.space, k=body.k, partial=body.partial)
+
+
+@router.post("/query/local", response_model=models.QueryResult)
+def query_local(body: models.LocalQuery, db: Db) -> dict:
+    """Top-k limb windows for a stroke drawn in the body frame."""
+    sketch = _engine("dualmotion.sketch")
+    return _timed(sketch.query_local, db, body.limb, np.asarray(body.points), _camera(body.camera),
+                  k=body.k, partial=body.partial)
+
+
+@router.post("/query/one-stage-limb", response_model=models.QueryResult)
+def query_one_stage_limb(body: models.OneStageLimbQuery, db: Db) -> dict:
+    """The paper's one-stage baseline: a limb's world path on the placed character, in the global view."""
+    sketch = _engine("dualmotion.sketch")
+    return _timed(sketch.query_one_stage_limb, db, body.limb, np.asarray(body.points), _camera(body.camera),
+                  body.placement.model_dump(), k=body.k, partial=body.partial)
+
+
+@router.get("/windows/{window_id}/motion", response_model=models.DisplayMotion)
+def window_motion(window_id: str, db: Db, x: Coordinate = 0.0, z: Coordinate = 0.0, yaw: Yaw = 0.0) -> Response:
+    """One database window, placed at ``(x, 0, z)`` and turned by ``yaw``."""
+    display = _engine("dualmotion.server.display")
+    w = window_index(db, window_id)
+    placement = models.Placement(translation=(x, 0.0, z), yaw=yaw)
+    return display.response(db.window_motion(w), display.window_profile(db, w), placement)
+
+
+def composed(db: Any, choice: models.DesignChoice) -> Any:
+    """The motion a choice of windows makes (404 for an unknown window)."""
+    compose = _engine("dualmotion.compose")
+    for window in [choice.global_.window, *choice.limbs.values()]:
+        window_index(db, window)
+    design = compose.Design(choice.global_.window, choice.global_.placement.model_dump(), dict(choice.limbs))
+    return compose.compose(db, design)
+
+
+def composed_display(db: Any, choice: models.DesignChoice) -> Response:
+    display = _engine("dualmotion.server.display")
+    motion = composed(db, choice)
+    return display.response(motion, display.window_profile(db, window_index(db, choice.global_.window)))
+
+
+@router.post("/compose", response_model=models.DisplayMotion)
+def compose_choice(choice: models.DesignChoice, db: Db) -> Response:
+    """The body window with the chosen limb windows grafted on, ready to draw."""
+    return composed_display(db, choice)
+
+
+def bvh_download(motion: Any, name: str) -> Response:
+    """BVH text offered as a file called after ``name``."""
+    io = _engine("dualmotion.io")
+    filename = re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.") or "dualmotion"
+    return Response(io.bvh_text(motion), media_type="text/plain; charset=utf-8",
+                    headers={"Content-Disposition": f'attachment; filename="{filename}.bvh"'})
+
+
+BVH_RESPONSE = {200: {"content": {"text/plain": {}}, "description": "BVH file (attachment)"}}
+
+
+@router.post("/export", response_class=Response, responses=BVH_RESPONSE)
+def export(choice: models.DesignChoice, db: Db) -> Response:
+    """The composed motion as a BVH download."""
+    return bvh_download(composed(db, choice), f"dualmotion-{choice.global_.window}")
+
+
+@router.post("/reference", response_model=models.DisplayMotion)
+def reference(file: UploadFile, db: Db) -> Response:
+    """A BVH file (plain or gzipped) to show beside the character; parsed in memory, never stored."""
+    display = _engine("dualmotion.server.display")
+    return display.reference_response(file.file.read(), file.filename or "upload.bvh", db)

@@ -1,0 +1,56 @@
+"""Request body size limits, enforced before a body is parsed.
+
+A body larger than its route's limit is refused with 413 as soon as its
+declared ``Content-Length`` or the bytes received so far exceed the limit,
+so an oversized or endless upload never fills memory.
+"""
+
+from __future__ import annotations
+
+from fastapi import HTTPException
+from starlette.responses import JSONResponse
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+MB = 1024 * 1024
+# A motion file: CMU's longest clips are a few MB of BVH text, less gzipped.
+UPLOAD_LIMIT = 16 * MB
+# A JSON request: a design state with every stroke at its point limit fits easily.
+JSON_LIMIT = 4 * MB
+# What multipart framing adds around an uploaded file.
+MULTIPART_SLACK = 64 * 1024
+UPLOAD_PATHS = ("/api/reference",)
+
+
+def too_large(limit: int) -> str:
+    return f"request body is larger than the limit of {limit // MB} MB"
+
+
+class BodyLimit:
+    """ASGI middleware: 413 for bodies over :data:`JSON_LIMIT` (uploads: :data:`UPLOAD_LIMIT`)."""
+
+    def __init__(self, app: ASGIApp):
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        upload = scope["path"] in UPLOAD_PATHS
+        limit = UPLOAD_LIMIT if upload else JSON_LIMIT
+        allowed = limit + MULTIPART_SLACK if upload else limit
+        declared = dict(scope["headers"]).get(b"content-length", b"")
+        if declared.isdigit() and int(declared) > allowed:
+            await JSONResponse({"detail": too_large(limit)}, status_code=413)(scope, receive, send)
+            return
+        received = 0
+
+        async def counted() -> Message:
+            nonlocal received
+            message = await receive()
+            received += len(message.get("body", b""))
+            if received > allowed:
+                # Raised inside the endpoint's body parsing, so FastAPI answers it as a 413.
+                raise HTTPException(413, too_large(limit))
+            return message
+
+        await self.app(scope, counted, send)

@@ -1,0 +1,214 @@
+"""The HTTP API's request and response shapes (ARCHITECTURE.md, "HTTP API").
+
+Every field is bounded so that a request which passes validation cannot
+make the engine overflow, allocate without limit or store garbage: finite
+numbers in sane ranges, bounded list lengths, enums for names. Unknown
+fields are refused so that a misspelt key is an error, not a silent default.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any, Literal
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue
+
+# A stroke of a few seconds at a pointer's 60-240 Hz is a few hundred points; the
+# bound leaves room for slow, careful strokes while keeping requests small.
+MAX_STROKE_POINTS = 10_000
+MAX_MATCHES = 50
+# The page's own view state (orbit target, distances, ...): small by nature.
+MAX_CAMERA_STATE_BYTES = 16_384
+
+Limb = Literal["head", "left_hand", "right_hand"]
+Space = Literal["screen", "ground"]
+Mode = Literal["two-stage", "one-stage"]
+Stage = Literal["global", "local"]
+
+Pixel = Annotated[float, Field(allow_inf_nan=False, ge=-1e6, le=1e6)]
+Metres = Annotated[float, Field(allow_inf_nan=False, ge=-1e4, le=1e4)]
+Point = tuple[Pixel, Pixel]
+Stroke = Annotated[list[Point], Field(max_length=MAX_STROKE_POINTS)]
+QueryStroke = Annotated[list[Point], Field(min_length=1, max_length=MAX_STROKE_POINTS)]
+WindowId = Annotated[str, Field(min_length=1, max_length=200, examples=["02_01@40"])]
+Rank = Annotated[int, Field(ge=1, le=MAX_MATCHES)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class Camera(Strict):
+    """A three.js view-projection matrix (``Matrix4.elements``, column-major) and the canvas size."""
+
+    view_projection: Annotated[list[Annotated[float, Field(allow_inf_nan=False, ge=-1e9, le=1e9)]],
+                               Field(min_length=16, max_length=16)]
+    width: Annotated[int, Field(ge=1, le=16384)]
+    height: Annotated[int, Field(ge=1, le=16384)]
+
+
+def _on_ground(translation: tuple[float, float, float]) -> tuple[float, float, float]:
+    if translation[1] != 0:
+        raise ValueError("translation[1] must be 0: a placement moves the character on the ground")
+    return translation
+
+
+class Placement(Strict):
+    """Turn the normalised window by ``yaw`` about +Y around the origin, then move it by ``translation``."""
+
+    translation: Annotated[tuple[Metres, Metres, Metres], AfterValidator(_on_ground)] = (0.0, 0.0, 0.0)
+    yaw: Annotated[float, Field(allow_inf_nan=False, ge=-1e3, le=1e3)] = 0.0
+
+
+class Match(Strict):
+    """One retrieved window (``Match.to_json()``)."""
+
+    window: WindowId
+    clip: Annotated[str, Field(max_length=200)]
+    start: Annotated[int, Field(ge=0)]
+    distance: Annotated[float, Field(allow_inf_nan=False, ge=0)]
+    polyline: Stroke
+    placement: Placement | None = None
+
+
+Matches = Annotated[list[Match], Field(max_length=MAX_MATCHES)]
+
+
+class GlobalQuery(Strict):
+    points: QueryStroke
+    camera: Camera
+    space: Space = "screen"
+    k: Rank = 5
+    partial: bool = False
+
+
+class LocalQuery(Strict):
+    limb: Limb
+    points: QueryStroke
+    camera: Camera
+    k: Rank = 5
+    partial: bool = False
+
+
+class OneStageLimbQuery(Strict):
+    limb: Limb
+    points: QueryStroke
+    camera: Camera
+    placement: Placement
+    k: Rank = 5
+    partial: bool = False
+
+
+class QueryResult(BaseModel):
+    matches: list[Match]
+    elapsed_ms: float
+
+
+class GlobalChoice(Strict):
+    window: WindowId
+    placement: Placement = Placement()
+
+
+class DesignChoice(Strict):
+    """Which body window, placed where, and which window each limb comes from."""
+
+    global_: GlobalChoice = Field(alias="global")
+    limbs: dict[Limb, WindowId] = {}
+
+
+def _small_json(value: dict[str, Any]) -> dict[str, Any]:
+    # allow_nan=False also refuses NaN, which Python's JSON reader lets through.
+    if len(json.dumps(value, allow_nan=False)) > MAX_CAMERA_STATE_BYTES:
+        raise ValueError(f"camera_state is larger than {MAX_CAMERA_STATE_BYTES} bytes of JSON")
+    return value
+
+
+CameraState = Annotated[dict[str, JsonValue], AfterValidator(_small_json)]
+
+
+class GlobalState(Strict):
+    window: WindowId
+    placement: Placement
+    stroke: Stroke
+    camera: Camera
+    matches: Matches = []
+
+
+class LimbState(Strict):
+    window: WindowId
+    stroke: Stroke
+    camera: Camera
+    matches: Matches = []
+
+
+class DesignState(Strict):
+    """Everything the page needs to show a design again exactly."""
+
+    mode: Mode = "two-stage"
+    stage: Stage = "global"
+    limb: Limb = "left_hand"
+    global_: GlobalState | None = Field(default=None, alias="global")
+    limbs: dict[Limb, LimbState] = {}
+    camera_state: CameraState = {}
+
+    def choice(self) -> DesignChoice | None:
+        """The windows this state has chosen, or None before a body window is chosen."""
+        if self.global_ is None:
+            return None
+        return DesignChoice(global_=GlobalChoice(window=self.global_.window, placement=self.global_.placement),
+                            limbs={limb: s.window for limb, s in self.limbs.items()})
+
+
+class NewDesign(Strict):
+    name: Annotated[str, Field(max_length=200)] = ""
+
+
+class NewStep(Strict):
+    base_revision: Annotated[int, Field(ge=0)]
+    label: Annotated[str, Field(max_length=200)] = ""
+    state: DesignState
+
+
+class CameraUpdate(Strict):
+    base_revision: Annotated[int, Field(ge=0)]
+    camera_state: CameraState
+
+
+class DesignSummary(BaseModel):
+    id: int
+    name: str
+    created: str
+    updated: str
+    revision: int
+
+
+class Design(DesignSummary):
+    state: DesignState
+    can_undo: bool
+    can_redo: bool
+
+
+class Info(BaseModel):
+    clips: int
+    windows: int
+    frames: int
+    fps: float
+    window_length: int
+    skeletons: int
+    limbs: list[Limb]
+
+
+Vec3 = tuple[float, float, float]
+
+
+class DisplayMotion(BaseModel):
+    """A motion ready to draw: world positions (placement applied) and body-frame limb paths."""
+
+    fps: float
+    frames: int
+    names: list[str]
+    parents: list[int]
+    positions: list[list[Vec3]] = Field(description="[frame][joint] world position, metres")
+    com: list[Vec3] = Field(description="[frame] world centre of mass")
+    heading: list[float] = Field(description="[frame] yaw about +Y, 0 facing +Z")
+    limbs: dict[Limb, list[Vec3]] = Field(description="[frame] body-frame position of each limb's end")
