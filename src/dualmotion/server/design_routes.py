@@ -46,10 +46,11 @@ def get_design(design_id: DesignId, store: Store) -> dict:
 
 
 @router.post("/{design_id}/steps", response_model=models.Design)
-def add_step(design_id: DesignId, body: models.NewStep, store: Store, db: Db) -> dict:
+def add_step(design_id: DesignId, body: models.NewStep, store: Store, request: Request) -> dict:
     """Record a new undo step (a stroke, a choice, a stage or limb switch); drops the redo branch."""
     choice = body.state.choice()
-    if choice is not None:
+    db = request.app.state.db
+    if choice is not None and db is not None:
         for window in [choice.global_.window, *choice.limbs.values()]:
             window_index(db, window)
     return store.add_step(design_id, body.base_revision, body.label,

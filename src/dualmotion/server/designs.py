@@ -44,7 +44,9 @@ CREATE TABLE IF NOT EXISTS designs (
     updated TEXT NOT NULL,
     revision INTEGER NOT NULL,
     cursor INTEGER NOT NULL,
-    camera_state TEXT NOT NULL
+    camera_state TEXT NOT NULL,
+    -- Increases with every edit of any design: orders the list when clocks tie.
+    touched INTEGER NOT NULL
 );
 CREATE TABLE IF NOT EXISTS steps (
     design INTEGER NOT NULL REFERENCES designs(id) ON DELETE CASCADE,
@@ -55,6 +57,8 @@ CREATE TABLE IF NOT EXISTS steps (
     PRIMARY KEY (design, position)
 );
 """
+
+TOUCHED = "(SELECT coalesce(max(touched), 0) + 1 FROM designs)"
 
 
 class UnknownDesign(DesignError):
@@ -172,7 +176,7 @@ class DesignStore:
         """Every design, most recently edited first."""
         with self._lock:
             rows = self._db.execute(
-                "SELECT id, name, created, updated, revision FROM designs ORDER BY updated DESC, id DESC"
+                "SELECT id, name, created, updated, revision FROM designs ORDER BY touched DESC"
             ).fetchall()
         return [dict(zip(("id", "name", "created", "updated", "revision"), row)) for row in rows]
 
@@ -182,8 +186,8 @@ class DesignStore:
         camera = json.dumps(json.loads(state).get("camera_state", {}))
         with self._edit():
             cursor = self._db.execute(
-                "INSERT INTO designs (name, created, updated, revision, cursor, camera_state) "
-                "VALUES (?, ?, ?, 0, 0, ?)", (name, now, now, camera))
+                "INSERT INTO designs (name, created, updated, revision, cursor, camera_state, touched) "
+                f"VALUES (?, ?, ?, 0, 0, ?, {TOUCHED})", (name, now, now, camera))
             design = cursor.lastrowid
             self._db.execute("INSERT INTO steps VALUES (?, 0, 'new design', ?, ?)", (design, now, state))
             return self._read(design)
@@ -248,7 +252,7 @@ class DesignStore:
     def _bump(self, design: int, cursor: int, camera_state: str | None = None) -> None:
         self._db.execute(
             "UPDATE designs SET revision = revision + 1, cursor = ?, updated = ?, "
-            "camera_state = coalesce(?, camera_state) WHERE id = ?",
+            f"camera_state = coalesce(?, camera_state), touched = {TOUCHED} WHERE id = ?",
             (cursor, _now(), camera_state, design))
 
     def _read(self, design: int) -> dict[str, Any]:

@@ -59,6 +59,11 @@ def info(db: Db) -> dict:
             "limbs": list(get_args(models.Limb))}
 
 
+def window_profile(db: Any, w: int) -> Any:
+    """The skeleton profile of window ``w``'s clip."""
+    return db.profiles[db.clips[db.window_clip[w]].skeleton]
+
+
 def _camera(camera: models.Camera) -> Any:
     sketch = _engine("dualmotion.sketch")
     return sketch.Camera.from_matrix(camera.view_projection, camera.width, camera.height)
@@ -98,9 +103,10 @@ def query_one_stage_limb(body: models.OneStageLimbQuery, db: Db) -> dict:
 def window_motion(window_id: str, db: Db, x: Coordinate = 0.0, z: Coordinate = 0.0, yaw: Yaw = 0.0) -> Response:
     """One database window, placed at ``(x, 0, z)`` and turned by ``yaw``."""
     display = _engine("dualmotion.server.display")
+    compose = _engine("dualmotion.compose")
     w = window_index(db, window_id)
-    placement = models.Placement(translation=(x, 0.0, z), yaw=yaw)
-    return display.response(db.window_motion(w), display.window_profile(db, w), placement)
+    placement = {"translation": [x, 0.0, z], "yaw": yaw}
+    return display.display_response(compose.place(db.window_motion(w), placement), window_profile(db, w))
 
 
 def composed(db: Any, choice: models.DesignChoice) -> Any:
@@ -113,9 +119,10 @@ def composed(db: Any, choice: models.DesignChoice) -> Any:
 
 
 def composed_display(db: Any, choice: models.DesignChoice) -> Response:
+    """The composed motion as DisplayMotion; the body's skeleton is the composite's."""
     display = _engine("dualmotion.server.display")
     motion = composed(db, choice)
-    return display.response(motion, display.window_profile(db, window_index(db, choice.global_.window)))
+    return display.display_response(motion, window_profile(db, window_index(db, choice.global_.window)))
 
 
 @router.post("/compose", response_model=models.DisplayMotion)
@@ -145,4 +152,7 @@ def export(choice: models.DesignChoice, db: Db) -> Response:
 def reference(file: UploadFile, db: Db) -> Response:
     """A BVH file (plain or gzipped) to show beside the character; parsed in memory, never stored."""
     display = _engine("dualmotion.server.display")
-    return display.reference_response(file.file.read(), file.filename or "upload.bvh", db)
+    reference = _engine("dualmotion.server.reference")
+    profile = _engine("dualmotion.motion.profile")
+    motion = reference.read_reference(file.file.read(), file.filename or "upload.bvh", db.fps)
+    return display.display_response(motion, profile.detect_profile(motion.skeleton))

@@ -1,0 +1,61 @@
+"""A reference motion uploaded by the page: BVH bytes to a motion, in memory.
+
+The upload never touches the disk and no client-given path is opened: the
+file name only names the file in error messages. Compression is told by
+the gzip magic bytes; the unzipped text is bounded so a gzip bomb stops
+early.
+"""
+
+from __future__ import annotations
+
+import gzip
+import io
+import zlib
+from pathlib import PurePath
+
+from dualmotion.errors import MotionFileError
+from dualmotion.io import bvh_unit_scale, parse_bvh
+from dualmotion.io.units import scaled
+from dualmotion.motion.motion import Motion
+from dualmotion.motion.resample import resample
+from dualmotion.server.limits import MB, UPLOAD_LIMIT
+
+GZIP_MAGIC = b"\x1f\x8b"
+# A 16 MB gzipped BVH unzips to about 60 MB; well past that is not a motion file.
+MAX_TEXT_BYTES = 8 * UPLOAD_LIMIT
+SUFFIXES = (".bvh", ".bvh.gz")
+
+
+def read_reference(data: bytes, filename: str, fps: float) -> Motion:
+    """The motion in an uploaded ``.bvh`` / ``.bvh.gz`` file, in metres, resampled to ``fps``.
+
+    Resampling to the database's rate lets the page play the reference in
+    step with the designed motion. Errors name the file and line.
+
+    >>> read_reference(Path("02_01.bvh.gz").read_bytes(), "02_01.bvh.gz", 30).fps  # doctest: +SKIP
+    30.0
+    """
+    name = PurePath(filename.replace("\\", "/")).name or "upload.bvh"
+    if not name.lower().endswith(SUFFIXES):
+        raise MotionFileError(name, None, "expected a BVH file (.bvh or .bvh.gz)")
+    motion = parse_bvh(_text(data, name), name)
+    return resample(scaled(motion, bvh_unit_scale(motion.skeleton)), fps)
+
+
+def _text(data: bytes, name: str) -> str:
+    if data[:2] == GZIP_MAGIC:
+        try:
+            with gzip.GzipFile(fileobj=io.BytesIO(data)) as unzipped:
+                data = unzipped.read(MAX_TEXT_BYTES + 1)
+        except (gzip.BadGzipFile, EOFError, zlib.error) as error:
+            raise MotionFileError(name, None, f"corrupt gzip data ({error or 'truncated'})") from None
+    if len(data) > MAX_TEXT_BYTES:
+        raise MotionFileError(name, None, f"unzips to more than {MAX_TEXT_BYTES // MB} MB")
+    if not data.strip():
+        raise MotionFileError(name, None, "file is empty")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        line = data.count(b"\n", 0, error.start) + 1
+        raise MotionFileError(name, line, f"not UTF-8 text (byte 0x{data[error.start]:02x})") from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")
