@@ -57,6 +57,9 @@ def _invalid_request(request: Request, error: RequestValidationError) -> JSONRes
     """One readable line per problem, e.g. ``body.points.3.0: Input should be a finite number``."""
     problems = []
     for e in error.errors():
+        if e["type"] == "json_invalid":
+            problems.append(f"body is not valid JSON at character {e['loc'][-1]}: {e['ctx']['error']}")
+            continue
         where = ".".join(str(part) for part in e["loc"])
         problems.append(f"{where}: {e['msg']}" if where else e["msg"])
     return JSONResponse({"detail": "; ".join(problems)}, status_code=422)

@@ -35,8 +35,8 @@ def list_designs(store: Store) -> list[dict]:
 
 
 @router.post("", response_model=models.Design, status_code=201)
-def create_design(body: models.NewDesign, store: Store) -> dict:
-    """A new, empty design in two-stage mode."""
+def create_design(store: Store, body: models.NewDesign = models.NewDesign()) -> dict:
+    """A new, empty design in two-stage mode (the body may be left out)."""
     return store.create(body.name or "Untitled design", models.DesignState().model_dump_json(by_alias=True))
 
 
