@@ -1,10 +1,17 @@
 """Read motion capture (BVH, CMU ASF/AMC, plain or gzipped) and write BVH.
 
->>> from dualmotion.io import read_bvh
->>> motion = read_bvh("/work/shared/mocap/cmu-bvh/02_01.bvh.gz")  # doctest: +SKIP
+>>> from dualmotion.io import read_motion
+>>> walk = read_motion("/work/shared/mocap/cmu-asfamc/02_01.amc.gz")  # doctest: +SKIP
+>>> jog = read_motion("/work/shared/mocap/cmu-bvh/02_01.bvh.gz")      # doctest: +SKIP
 """
 
+from dualmotion.io.amc_reader import read_amc
+from dualmotion.io.asf_reader import AsfSkeleton, read_asf
 from dualmotion.io.bvh_reader import parse_bvh, read_bvh
+from dualmotion.io.load import MOTION_SUFFIXES, read_motion, subject_asf
 from dualmotion.io.units import bvh_unit_scale
 
-__all__ = ["bvh_unit_scale", "parse_bvh", "read_bvh"]
+__all__ = [
+    "MOTION_SUFFIXES", "AsfSkeleton", "bvh_unit_scale", "parse_bvh", "read_amc", "read_asf",
+    "read_bvh", "read_motion", "subject_asf",
+]

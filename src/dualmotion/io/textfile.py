@@ -35,9 +35,9 @@ def read_text(path: str | Path) -> str:
             raw.seek(0)
             if magic == GZIP_MAGIC:
                 with gzip.GzipFile(fileobj=raw) as unzipped:
-                    data = unzipped.read(MAX_TEXT_BYTES + 1)
+                    data = _read_at_most(unzipped, MAX_TEXT_BYTES + 1)
             else:
-                data = raw.read(MAX_TEXT_BYTES + 1)
+                data = _read_at_most(raw, MAX_TEXT_BYTES + 1)
     except FileNotFoundError:
         raise MotionFileError(path, None, "no such file") from None
     except IsADirectoryError:
@@ -55,7 +55,16 @@ def read_text(path: str | Path) -> str:
     except UnicodeDecodeError as error:
         line = data.count(b"\n", 0, error.start) + 1
         raise MotionFileError(path, line, f"not UTF-8 text (byte 0x{data[error.start]:02x})") from None
-    return text.replace("\r\n", "\n").replace("\r", "\n")
+    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
+
+
+def _read_at_most(stream, limit: int) -> bytes:
+    """Up to ``limit`` bytes of ``stream``, in chunks: ``read(limit)`` would reserve all of them up front."""
+    chunks, size = [], 0
+    while size < limit and (chunk := stream.read(min(1 << 20, limit - size))):
+        chunks.append(chunk)
+        size += len(chunk)
+    return b"".join(chunks)
 
 
 def check_value_budget(path: str | Path, line: int, frames: int, per_frame: int) -> None:

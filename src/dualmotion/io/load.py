@@ -1,0 +1,50 @@
+"""Read any supported motion file by its name: BVH or CMU AMC, plain or gzipped."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from dualmotion.errors import MotionFileError
+from dualmotion.io.amc_reader import read_amc
+from dualmotion.io.asf_reader import AsfSkeleton, read_asf
+from dualmotion.io.bvh_reader import read_bvh
+from dualmotion.motion.motion import Motion
+
+MOTION_SUFFIXES = (".bvh", ".bvh.gz", ".amc", ".amc.gz")
+
+
+def read_motion(path: str | Path, asf: str | Path | AsfSkeleton | None = None,
+                fps: float | None = None) -> Motion:
+    """The motion in ``path`` (``.bvh``, ``.bvh.gz``, ``.amc``, ``.amc.gz``), in metres.
+
+    An AMC's skeleton is ``asf`` (a path or a read :class:`AsfSkeleton`),
+    by default ``<subject>.asf`` beside it, the subject being the part of the
+    name before the first ``_`` (``02_01.amc.gz`` -> ``02.asf``). ``fps``
+    overrides an AMC's rate (120, CMU's) or resamples nothing for BVH, whose
+    rate is in the file: giving one for a BVH is an error.
+
+    >>> read_motion("/work/shared/mocap/cmu-asfamc/02_01.amc.gz").fps  # doctest: +SKIP
+    120.0
+    """
+    path = Path(path)
+    name = path.name.lower()
+    if name.endswith((".bvh", ".bvh.gz")):
+        if asf is not None or fps is not None:
+            raise MotionFileError(path, None, "a BVH file carries its own skeleton and frame rate: "
+                                              "--asf and --fps are for AMC files")
+        return read_bvh(path)
+    if name.endswith((".amc", ".amc.gz")):
+        if not isinstance(asf, AsfSkeleton):
+            asf = read_asf(asf if asf is not None else subject_asf(path))
+        return read_amc(path, asf, 120.0 if fps is None else fps)
+    raise MotionFileError(path, None, f"unknown motion file type: expected a name ending in {', '.join(MOTION_SUFFIXES)}")
+
+
+def subject_asf(amc: str | Path) -> Path:
+    """The ASF skeleton that goes with a CMU AMC file: ``<subject>.asf`` beside it."""
+    amc = Path(amc)
+    subject = amc.name.split("_", 1)[0].split(".", 1)[0]
+    asf = amc.with_name(f"{subject}.asf")
+    if not asf.is_file():
+        raise MotionFileError(amc, None, f"no skeleton for this AMC: expected {asf} (or give the ASF file)")
+    return asf
