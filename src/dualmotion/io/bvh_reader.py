@@ -17,7 +17,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from dualmotion.errors import MotionFileError
-from dualmotion.io.textfile import check_value_budget, clip_name, read_text
+from dualmotion.io.textfile import MAX_VALUES, check_value_budget, clip_name, read_text
 from dualmotion.io.units import bvh_unit_scale, scaled
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Skeleton
@@ -182,11 +182,12 @@ def _current(joints: list[_Joint], open_joints: list[int], path, line: int, keyw
 
 def _channels(tokens: _Tokens, name: str, path, line: int) -> tuple[str, ...]:
     token, count_line = tokens.next("a channel count")
-    if not token.isdigit():
+    # isdigit() alone lets '²' through to int(); a huge count must not reach int() either.
+    if not (token.isascii() and token.isdigit()):
         raise MotionFileError(path, count_line, f"expected a channel count after CHANNELS, got '{token}'")
+    if len(token) > 3 or int(token) > 6:
+        raise MotionFileError(path, count_line, f"joint '{name}' declares {token[:12]} channels; at most 6 exist")
     count = int(token)
-    if count > 6:
-        raise MotionFileError(path, count_line, f"joint '{name}' declares {count} channels; at most 6 exist")
     channels = []
     for _ in range(count):
         channel, channel_line = tokens.next(f"{count} channel names for '{name}'")
@@ -214,8 +215,11 @@ def _header_value(lines: list[str], n: int, key: str, path) -> tuple[str, int]:
 
 def _parse_frames(lines: list[str], n: int, per_frame: int, path) -> tuple[float, np.ndarray]:
     value, frames_line = _header_value(lines, n, "Frames", path)
-    if not value.isdigit():
+    if not (value.isascii() and value.isdigit()):
         raise MotionFileError(path, frames_line, f"expected a whole number of frames, got '{value}'")
+    if len(value) > 18:  # past any budget, and int() refuses strings past 4,300 digits
+        raise MotionFileError(path, frames_line,
+                              f"a {len(value)}-digit frame count exceeds the limit of {MAX_VALUES:,} values per file")
     frames = int(value)
     check_value_budget(path, frames_line, frames, per_frame)
     value, time_line = _header_value(lines, frames_line, "Frame Time", path)
@@ -223,7 +227,7 @@ def _parse_frames(lines: list[str], n: int, per_frame: int, path) -> tuple[float
         frame_time = float(value)
     except ValueError:
         raise MotionFileError(path, time_line, f"expected a number of seconds for Frame Time, got '{value}'") from None
-    if not (np.isfinite(frame_time) and frame_time > 0):
+    if not (np.isfinite(frame_time) and frame_time > 0 and np.isfinite(1.0 / frame_time)):
         raise MotionFileError(path, time_line, f"Frame Time must be a positive number of seconds, got '{value}'")
     fps = 1.0 / frame_time
     if round(fps) > 0 and abs(fps - round(fps)) < FPS_SNAP * fps:
