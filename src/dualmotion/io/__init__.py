@@ -3,15 +3,17 @@
 >>> from dualmotion.io import read_motion
 >>> walk = read_motion("/work/shared/mocap/cmu-asfamc/02_01.amc.gz")  # doctest: +SKIP
 >>> jog = read_motion("/work/shared/mocap/cmu-bvh/02_01.bvh.gz")      # doctest: +SKIP
+>>> write_bvh(walk, "02_01.bvh")                                      # doctest: +SKIP
 """
 
 from dualmotion.io.amc_reader import read_amc
 from dualmotion.io.asf_reader import AsfSkeleton, read_asf
 from dualmotion.io.bvh_reader import parse_bvh, read_bvh
+from dualmotion.io.bvh_writer import bvh_text, write_bvh
 from dualmotion.io.load import MOTION_SUFFIXES, read_motion, subject_asf
 from dualmotion.io.units import bvh_unit_scale
 
 __all__ = [
-    "MOTION_SUFFIXES", "AsfSkeleton", "bvh_unit_scale", "parse_bvh", "read_amc", "read_asf",
-    "read_bvh", "read_motion", "subject_asf",
+    "MOTION_SUFFIXES", "AsfSkeleton", "bvh_text", "bvh_unit_scale", "parse_bvh", "read_amc", "read_asf",
+    "read_bvh", "read_motion", "subject_asf", "write_bvh",
 ]
