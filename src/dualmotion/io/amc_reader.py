@@ -70,7 +70,7 @@ def _regular_frames(lines: list[str], start: int, asf: AsfSkeleton, path) -> np.
     dofs = dict(zip(asf.skeleton.names, asf.dofs))
     names: list[str] = []
     at = 1  # token 0 is the first frame number; then each bone's name and values
-    while at < len(tokens) and not tokens[at].isdigit():
+    while at < len(tokens) and not _is_count(tokens[at]):
         name = tokens[at]
         if name not in dofs or name in names:
             return None
@@ -120,7 +120,7 @@ def _frames_line_by_line(lines: list[str], start: int, asf: AsfSkeleton, path) -
         tokens = text.split()
         if not tokens:
             continue
-        if len(tokens) == 1 and tokens[0].isdigit():
+        if len(tokens) == 1 and _is_count(tokens[0]):
             if number is not None:
                 close_frame(n)
                 if int(tokens[0]) != number + 1:
@@ -151,6 +151,11 @@ def _frames_line_by_line(lines: list[str], start: int, asf: AsfSkeleton, path) -
     if number is not None:
         close_frame(len(lines))
     return np.array(rows).reshape(len(rows), columns[-1].stop)
+
+
+def _is_count(token: str) -> bool:
+    """A frame number: ASCII digits, short enough for int() (which also takes '²' and refuses 4,300 digits)."""
+    return token.isascii() and token.isdigit() and len(token) <= 18
 
 
 def _is_number(token: str) -> bool:

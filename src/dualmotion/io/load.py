@@ -43,6 +43,8 @@ def read_motion(path: str | Path, asf: str | Path | AsfSkeleton | None = None,
 def subject_asf(amc: str | Path) -> Path:
     """The ASF skeleton that goes with a CMU AMC file: ``<subject>.asf`` beside it."""
     amc = Path(amc)
+    if not amc.is_file():
+        raise MotionFileError(amc, None, "no such file")
     subject = amc.name.split("_", 1)[0].split(".", 1)[0]
     asf = amc.with_name(f"{subject}.asf")
     if not asf.is_file():
