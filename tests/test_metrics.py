@@ -103,9 +103,9 @@ def test_metrics_are_symmetric():
 def test_mismatched_skeletons_and_lengths_are_errors():
     a = posed(chain_skeleton(), {}, frames=3)
     renamed = posed(chain_skeleton(names=("hips", "spine", "head")), {}, frames=3)
-    with pytest.raises(CompositionError, match="skeletons differ"):
+    with pytest.raises(CompositionError, match="differ in joint names"):
         euler_mse(a, renamed)
-    with pytest.raises(CompositionError, match="3 frames.*2 frames"):
+    with pytest.raises(CompositionError, match="has 3 frames.*has 2 frames"):
         position_error(a, a.window(0, 2))
     slow = Motion(a.skeleton, 60, a.translations, a.rotations, "slow")
     with pytest.raises(CompositionError, match="60 fps"):

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from dualmotion.compose.matching import require_matching
 from dualmotion.errors import CompositionError
 from dualmotion.motion.motion import Motion
 
@@ -113,19 +114,7 @@ def _euler_deg(quats: np.ndarray, order: str) -> np.ndarray:
 
 
 def _check_comparable(motion: Motion, reference: Motion) -> None:
-    if not motion.skeleton.same_topology(reference.skeleton):
-        raise CompositionError(
-            f"cannot compare {motion.name or 'motion'!r} ({len(motion.skeleton)} joints, root "
-            f"{motion.skeleton.names[0]!r}) with {reference.name or 'reference'!r} "
-            f"({len(reference.skeleton)} joints, root {reference.skeleton.names[0]!r}): "
-            "their skeletons differ in joint names or hierarchy")
-    if motion.n_frames != reference.n_frames:
-        raise CompositionError(
-            f"cannot compare {motion.name or 'motion'!r} ({motion.n_frames} frames) with "
-            f"{reference.name or 'reference'!r} ({reference.n_frames} frames): frame counts differ")
+    require_matching(motion, reference,
+                     f"compare {motion.name or 'a motion'!r} with {reference.name or 'a reference'!r}")
     if motion.n_frames == 0:
-        raise CompositionError(f"cannot compare {motion.name or 'motion'!r}: it has no frames")
-    if motion.fps != reference.fps:
-        raise CompositionError(
-            f"cannot compare {motion.name or 'motion'!r} at {motion.fps:g} fps with "
-            f"{reference.name or 'reference'!r} at {reference.fps:g} fps: resample one first")
+        raise CompositionError(f"cannot compare {motion.name or 'a motion'!r}: it has no frames")

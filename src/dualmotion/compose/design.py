@@ -1,0 +1,57 @@
+"""A design as data: the body's window and placement, and a window per replaced limb.
+
+Designs are immutable; each choice gives a new design, which is what undo
+and the saved history need. Choosing another body keeps the limb choices,
+so they are grafted onto the new body; clearing a limb gives it back the
+body's own movement.
+
+>>> d = Design("02_01@0").with_limb("left_hand", "14_02@120")
+>>> d = d.with_global("09_01@30", {"translation": [1.0, 0.0, 0.0], "yaw": 0.0})
+>>> d.limbs
+{'left_hand': '14_02@120'}
+>>> d.without_limb("left_hand").limbs
+{}
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+
+from dualmotion.compose.placement import IDENTITY, parse_placement
+from dualmotion.database import LIMBS
+from dualmotion.errors import CompositionError
+
+
+@dataclass(frozen=True)
+class Design:
+    """``global_window`` placed by ``placement``; ``limbs`` maps a limb to its window id."""
+
+    global_window: str
+    placement: Mapping = field(default_factory=lambda: dict(IDENTITY))
+    limbs: Mapping[str, str] = field(default_factory=dict)
+
+    def __post_init__(self):
+        parse_placement(self.placement)
+        for limb in self.limbs:
+            require_limb(limb)
+
+    def with_global(self, window: str, placement: Mapping = IDENTITY) -> Design:
+        """Another body, the same limb choices."""
+        return replace(self, global_window=window, placement=dict(placement))
+
+    def with_limb(self, limb: str, window: str) -> Design:
+        """``limb`` taken from ``window``."""
+        return replace(self, limbs={**self.limbs, require_limb(limb): window})
+
+    def without_limb(self, limb: str) -> Design:
+        """``limb`` moving as the body's own window moves it."""
+        require_limb(limb)
+        return replace(self, limbs={k: v for k, v in self.limbs.items() if k != limb})
+
+
+def require_limb(limb: str) -> str:
+    """``limb`` if it is one the local stage can replace, else CompositionError."""
+    if limb not in LIMBS:
+        raise CompositionError(f"unknown limb {limb!r}: choose one of {', '.join(LIMBS)}")
+    return limb
