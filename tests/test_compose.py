@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from dualmotion.cli import main
 from dualmotion.compose import Design, compose
 from dualmotion.database.build import build_database
 from dualmotion.errors import CompositionError
+from dualmotion.io import read_bvh
 from dualmotion.motion.kinematics import forward_kinematics
 
 WALK, PUNCH, BYE = "dataset-1_walk_normal_001@0", "dataset-1_punch_normal_001@60", "dataset-1_bye_normal_001@0"
@@ -124,3 +126,14 @@ def test_unknown_windows_and_limbs_are_errors(db):
         Design(WALK).with_limb("left_foot", PUNCH)
     with pytest.raises(CompositionError, match="placement"):
         Design(WALK, {"translation": [0, 0], "yaw": 0})
+
+
+def test_compose_command_writes_the_design_as_bvh(db, tmp_path, capsys):
+    out = tmp_path / "boxing-walk.bvh"
+    assert main(["compose", "--db", str(db.path), "--global", WALK, "--left-hand", PUNCH, "-o", str(out)]) == 0
+    assert "100 frames" in capsys.readouterr().out
+    written = read_bvh(out)
+    expected = compose(db, Design(WALK, limbs={"left_hand": PUNCH}))
+    np.testing.assert_allclose(written.global_positions(), expected.global_positions(), atol=1e-4)
+    assert main(["compose", "--db", str(db.path), "--global", WALK, "--head", CMU, "-o", str(out)]) == 1
+    assert "differ in joint names" in capsys.readouterr().err

@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from dualmotion.cli import main
 from dualmotion.errors import CompositionError
 from dualmotion.evaluate.metrics import (euler_mse, geodesic_error, motion_errors,
                                          position_error, wrap_degrees)
+from dualmotion.io import write_bvh
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.skeleton import Skeleton
 
@@ -110,3 +112,13 @@ def test_mismatched_skeletons_and_lengths_are_errors():
     slow = Motion(a.skeleton, 60, a.translations, a.rotations, "slow")
     with pytest.raises(CompositionError, match="60 fps"):
         geodesic_error(slow, a)
+
+
+def test_eval_command_prints_all_three(tmp_path, capsys):
+    s = chain_skeleton()
+    paths = tmp_path / "bent.bvh", tmp_path / "rest.bvh"
+    write_bvh(posed(s, {1: ("ZXY", [90, 0, 0])}, frames=2), paths[0])
+    write_bvh(posed(s, {}, frames=2), paths[1])
+    assert main(["eval", str(paths[0]), str(paths[1])]) == 0
+    values = {line.split()[0]: float(line.split()[1]) for line in capsys.readouterr().out.splitlines()}
+    assert values == pytest.approx({"euler_mse": 2700.0, "geodesic": 30.0, "position": np.sqrt(2) / 3}, abs=1e-3)
