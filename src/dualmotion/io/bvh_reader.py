@@ -97,8 +97,9 @@ def parse_bvh(text: str, path: str | Path = "<bvh>") -> Motion:
     lines = text.split("\n")
     motion_at = next((n for n, t in enumerate(lines) if t.split()[:1] == ["MOTION"]), None)
     if motion_at is None:
+        _parse_hierarchy(_Tokens(lines, path), path, len(lines), "the file ends")  # a cut file: say where
         raise MotionFileError(path, len(lines), "no MOTION section (expected a line 'MOTION' after the hierarchy)")
-    joints = _parse_hierarchy(_Tokens(lines[:motion_at], path), path, motion_at + 1)
+    joints = _parse_hierarchy(_Tokens(lines[:motion_at], path), path, motion_at + 1, "MOTION")
     skeleton = Skeleton(
         names=tuple(j.name for j in joints),
         parents=np.array([j.parent for j in joints], dtype=int),
@@ -111,7 +112,7 @@ def parse_bvh(text: str, path: str | Path = "<bvh>") -> Motion:
     return Motion(skeleton, fps, translations, rotations, clip_name(path))
 
 
-def _parse_hierarchy(tokens: _Tokens, path: str | Path, motion_line: int) -> list[_Joint]:
+def _parse_hierarchy(tokens: _Tokens, path: str | Path, motion_line: int, ending: str) -> list[_Joint]:
     tokens.expect("HIERARCHY")
     joints: list[_Joint] = []
     open_joints: list[int] = []  # an explicit stack: deep nesting cannot overflow Python's
@@ -120,9 +121,9 @@ def _parse_hierarchy(tokens: _Tokens, path: str | Path, motion_line: int) -> lis
             if open_joints:
                 j = joints[open_joints[-1]]
                 raise MotionFileError(path, motion_line,
-                                      f"missing '}}' closing joint '{j.name}' (opened at line {j.line}) before MOTION")
+                                      f"missing '}}' closing joint '{j.name}' (opened at line {j.line}) before {ending}")
             if not joints:
-                raise MotionFileError(path, motion_line, "no ROOT joint before MOTION")
+                raise MotionFileError(path, motion_line, f"no ROOT joint before {ending}")
             return joints
         token, line = tokens.next("a keyword")
         if token in ("ROOT", "JOINT"):
@@ -192,9 +193,11 @@ def _channels(tokens: _Tokens, name: str, path, line: int) -> tuple[str, ...]:
     for _ in range(count):
         channel, channel_line = tokens.next(f"{count} channel names for '{name}'")
         if channel not in CHANNEL_NAMES:
-            raise MotionFileError(path, channel_line,
+            # Name the CHANNELS line: a missing name shows up as the next line's first word.
+            elsewhere = f" (line {channel_line})" if channel_line != line else ""
+            raise MotionFileError(path, line,
                                   f"expected {count} channel names for joint '{name}' "
-                                  f"(one of {', '.join(CHANNEL_NAMES)}), got '{channel}'")
+                                  f"(one of {', '.join(CHANNEL_NAMES)}), got '{channel}'{elsewhere}")
         if channel in channels:
             raise MotionFileError(path, channel_line, f"channel {channel} listed twice for joint '{name}'")
         channels.append(channel)
