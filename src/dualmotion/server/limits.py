@@ -8,6 +8,7 @@ so an oversized or endless upload never fills memory.
 from __future__ import annotations
 
 from fastapi import HTTPException
+from starlette.formparsers import MultiPartParser
 from starlette.responses import JSONResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
@@ -19,6 +20,9 @@ JSON_LIMIT = 4 * MB
 # What multipart framing adds around an uploaded file.
 MULTIPART_SLACK = 64 * 1024
 UPLOAD_PATHS = ("/api/reference",)
+# Starlette spools an uploaded file past 1 MB to a temporary file on disk;
+# uploads are parsed in memory and never stored, so keep any allowed one there.
+MultiPartParser.spool_max_size = UPLOAD_LIMIT + MULTIPART_SLACK
 
 
 def too_large(limit: int) -> str:
