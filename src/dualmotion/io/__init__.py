@@ -11,9 +11,10 @@ from dualmotion.io.asf_reader import AsfSkeleton, read_asf
 from dualmotion.io.bvh_reader import parse_bvh, read_bvh
 from dualmotion.io.bvh_writer import bvh_text, write_bvh
 from dualmotion.io.load import MOTION_SUFFIXES, read_motion, subject_asf
+from dualmotion.io.textfile import decode_text, read_text
 from dualmotion.io.units import bvh_unit_scale
 
 __all__ = [
-    "MOTION_SUFFIXES", "AsfSkeleton", "bvh_text", "bvh_unit_scale", "parse_bvh", "read_amc", "read_asf",
-    "read_bvh", "read_motion", "subject_asf", "write_bvh",
+    "MOTION_SUFFIXES", "AsfSkeleton", "bvh_text", "bvh_unit_scale", "decode_text", "parse_bvh", "read_amc",
+    "read_asf", "read_bvh", "read_motion", "read_text", "subject_asf", "write_bvh",
 ]

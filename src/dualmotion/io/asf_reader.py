@@ -42,7 +42,6 @@ class AsfSkeleton:
     axes: np.ndarray  # (J, 4) quaternion of each joint's ASF axis frame C
     dofs: tuple[tuple[str, ...], ...]  # AMC channels per joint, lower case; the root's from its `order`
     directions: np.ndarray  # (J, 3) unit bone directions at rest (zero for the root)
-    lengths: np.ndarray  # (J,) bone lengths in metres (zero for the root)
     length_scale: float  # metres per ASF length unit: 0.0254 / `:units length`
     degrees: bool  # `:units angle deg` (else radians)
     path: str
@@ -101,7 +100,7 @@ def read_asf(path: str | Path) -> AsfSkeleton:
     skeleton = Skeleton(names, parents, offsets, channels,
                         {j: bone_vectors[j] for j in range(1, len(names)) if not has_children[j]})
     quats = Rotation.concatenate(axes).as_quat()
-    return AsfSkeleton(skeleton, quats, dofs, directions, lengths, length_scale, degrees, str(path))
+    return AsfSkeleton(skeleton, quats, dofs, directions, length_scale, degrees, str(path))
 
 
 def _euler(order: str, xyz: np.ndarray, degrees: bool) -> Rotation:
@@ -231,7 +230,7 @@ def _bones(entries, path) -> dict[str, _Bone]:
             if bad or len(set(dof)) != len(dof):
                 raise MotionFileError(path, line, f"expected dof channels among {' '.join(DOFS)}, each once, got '{' '.join(tokens[1:])}'")
             bone.dof = dof
-        last = key if not key.startswith("(") else last
+        last = key
     if bone is not None:
         raise MotionFileError(path, bone.line, f"bone '{bone.name}' has no 'end'")
     return bones

@@ -19,9 +19,9 @@ def read_motion(path: str | Path, asf: str | Path | AsfSkeleton | None = None,
 
     An AMC's skeleton is ``asf`` (a path or a read :class:`AsfSkeleton`),
     by default ``<subject>.asf`` beside it, the subject being the part of the
-    name before the first ``_`` (``02_01.amc.gz`` -> ``02.asf``). ``fps``
-    overrides an AMC's rate (120, CMU's) or resamples nothing for BVH, whose
-    rate is in the file: giving one for a BVH is an error.
+    name before the first ``_`` (``02_01.amc.gz`` -> ``02.asf``). ``fps`` is
+    an AMC's rate (default 120, CMU's); a BVH carries its own skeleton and
+    rate, so giving ``asf`` or ``fps`` for one is an error.
 
     >>> read_motion("/work/shared/mocap/cmu-asfamc/02_01.amc.gz").fps  # doctest: +SKIP
     120.0

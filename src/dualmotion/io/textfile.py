@@ -9,6 +9,8 @@ text (missing, empty, corrupt gzip, not UTF-8, absurdly large) becomes a
 from __future__ import annotations
 
 import gzip
+import io
+import os
 import zlib
 from pathlib import Path
 
@@ -23,7 +25,7 @@ MAX_VALUES = 50_000_000
 
 
 def read_text(path: str | Path) -> str:
-    """The text of ``path`` with line endings normalised to ``\\n``.
+    """The text of the file at ``path`` with line endings normalised to ``\\n``.
 
     >>> read_text("/work/shared/mocap/cmu-bvh/02_01.bvh.gz")[:9]  # doctest: +SKIP
     'HIERARCHY'
@@ -31,39 +33,53 @@ def read_text(path: str | Path) -> str:
     path = Path(path)
     try:
         with open(path, "rb") as raw:
-            magic = raw.read(2)
-            raw.seek(0)
-            if magic == GZIP_MAGIC:
-                with gzip.GzipFile(fileobj=raw) as unzipped:
-                    data = _read_at_most(unzipped, MAX_TEXT_BYTES + 1)
-            else:
-                data = _read_at_most(raw, MAX_TEXT_BYTES + 1)
+            # Sized first: read(n) would allocate n bytes up front.
+            if os.fstat(raw.fileno()).st_size > MAX_TEXT_BYTES:
+                raise MotionFileError(path, None, f"larger than the {MAX_TEXT_BYTES >> 20} MiB limit for a motion file")
+            data = raw.read()
     except FileNotFoundError:
         raise MotionFileError(path, None, "no such file") from None
     except IsADirectoryError:
         raise MotionFileError(path, None, "is a directory, not a motion file") from None
     except PermissionError:
         raise MotionFileError(path, None, "permission denied") from None
-    except (gzip.BadGzipFile, EOFError, zlib.error) as error:
-        raise MotionFileError(path, None, f"corrupt gzip data ({error or 'truncated'})") from None
+    return decode_text(data, path)
+
+
+def decode_text(data: bytes, name: str | Path) -> str:
+    """The text of a motion file's bytes (read from disk or uploaded), gunzipped if they are gzip.
+
+    ``name`` only names the file in errors.
+
+    >>> decode_text(b"HIERARCHY\\r\\nROOT Hips\\r\\n", "upload.bvh")
+    'HIERARCHY\\nROOT Hips\\n'
+    """
+    if data[:2] == GZIP_MAGIC:
+        try:
+            data = _gunzip(data, name)
+        except (gzip.BadGzipFile, EOFError, zlib.error) as error:
+            raise MotionFileError(name, None, f"corrupt gzip data ({error or 'truncated'})") from None
     if len(data) > MAX_TEXT_BYTES:
-        raise MotionFileError(path, None, f"larger than the {MAX_TEXT_BYTES >> 20} MiB limit for a motion file")
+        raise MotionFileError(name, None, f"larger than the {MAX_TEXT_BYTES >> 20} MiB limit for a motion file")
     if not data.strip():
-        raise MotionFileError(path, None, "file is empty")
+        raise MotionFileError(name, None, "file is empty")
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
         line = data.count(b"\n", 0, error.start) + 1
-        raise MotionFileError(path, line, f"not UTF-8 text (byte 0x{data[error.start]:02x})") from None
+        raise MotionFileError(name, line, f"not UTF-8 text (byte 0x{data[error.start]:02x})") from None
     return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
 
 
-def _read_at_most(stream, limit: int) -> bytes:
-    """Up to ``limit`` bytes of ``stream``, in chunks: ``read(limit)`` would reserve all of them up front."""
+def _gunzip(data: bytes, name: str | Path) -> bytes:
+    """Decompress in chunks, stopping at the size limit: a gzip bomb never fills memory."""
     chunks, size = [], 0
-    while size < limit and (chunk := stream.read(min(1 << 20, limit - size))):
-        chunks.append(chunk)
-        size += len(chunk)
+    with gzip.GzipFile(fileobj=io.BytesIO(data)) as unzipped:
+        while chunk := unzipped.read(1 << 20):
+            size += len(chunk)
+            if size > MAX_TEXT_BYTES:
+                raise MotionFileError(name, None, f"unzips to more than the {MAX_TEXT_BYTES >> 20} MiB limit for a motion file")
+            chunks.append(chunk)
     return b"".join(chunks)
 
 

@@ -62,7 +62,8 @@ def bvh_unit_scale(skeleton: Skeleton) -> float:
     the shared data: CMU BVH 39 units (cmu, 2.2 m), Bandai Namco 197 (cm),
     the CC_Base game rig 257 (cm).
 
-    >>> bvh_unit_scale(read_bvh_cm.skeleton)  # doctest: +SKIP
+    >>> raw = parse_bvh(read_text("dataset-1_walk_normal_001.bvh.gz"))  # doctest: +SKIP
+    >>> bvh_unit_scale(raw.skeleton)                                   # doctest: +SKIP
     0.01
     """
     span = skeleton_span(skeleton)
