@@ -21,8 +21,10 @@ from dualmotion.motion.resample import resample
 from dualmotion.server.limits import MB, UPLOAD_LIMIT
 
 GZIP_MAGIC = b"\x1f\x8b"
-# A 16 MB gzipped BVH unzips to about 60 MB; well past that is not a motion file.
-MAX_TEXT_BYTES = 8 * UPLOAD_LIMIT
+# Unzipped, an upload may hold as much text as a plain one: repeated frame
+# lines compress 200-fold, and 15 MB of BVH text takes 1.3 s and 260 MB to
+# parse, while a 0.5 MB gzip of 100 MB took 24 s and 1.25 GB.
+MAX_TEXT_BYTES = UPLOAD_LIMIT
 SUFFIXES = (".bvh", ".bvh.gz")
 
 
