@@ -130,3 +130,18 @@ def test_unwritable_places_and_bad_motions_are_reported(tmp_path, mocap):
     with pytest.raises(MotionFileError, match="non-finite rotations \\(frame 1, joint"):
         write_bvh(motion, tmp_path / "x.bvh")
     assert not (tmp_path / "x.bvh").exists()
+
+
+def test_gimbal_lock_angles_still_round_trip():
+    """At 90° about the middle axis the Euler angles are not unique; the pose must still be."""
+    skeleton = Skeleton(("hips", "spine", "head"), np.array([-1, 0, 1]),
+                        np.array([[0, 1, 0], [0, 0.3, 0.1], [0.1, 0.3, 0]]),
+                        (("Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation"),
+                         ("Zrotation", "Yrotation", "Xrotation"), ("Yrotation", "Xrotation", "Zrotation")))
+    euler = np.array([[[30, 90, 10], [-20, 90, 40], [5, -90, 60]], [[0, 90, 0], [45, -90, 45], [10, 90, -10]]])
+    rotations = np.stack([Rotation.from_euler(skeleton.rotation_order(j), euler[:, j], degrees=True).as_quat()
+                          for j in range(3)], axis=1)
+    motion = Motion(skeleton, 30.0, np.repeat(skeleton.offsets[None], 2, 0), rotations)
+    back = parse_bvh(bvh_text(motion), "locked.bvh")
+    np.testing.assert_allclose(back.global_positions(), motion.global_positions(), atol=1e-6)
+    np.testing.assert_allclose(np.abs((back.rotations * motion.rotations).sum(-1)), 1.0, atol=1e-9)

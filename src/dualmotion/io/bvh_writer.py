@@ -23,7 +23,7 @@ from dualmotion.motion.skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Ske
 
 # Six decimals: 1 µm and 1e-6 degree, far inside the 1e-4 m round-trip promise.
 NUMBER = "%.6f"
-# Translations this close to the OFFSET are the OFFSET written with fewer digits.
+# A joint whose translations stay this close to its OFFSET does not move (float noise).
 STILL = 1e-9
 
 
@@ -101,11 +101,15 @@ def _expressible(quats: np.ndarray, order: str) -> bool:
     """True when every rotation turns only about the axes in ``order`` (so fewer channels lose nothing)."""
     if not len(quats):
         return True
+    return bool(np.abs(_euler_degrees(quats, order)[:, len(order):]).max() < 1e-7)
+
+
+def _euler_degrees(quats: np.ndarray, order: str) -> np.ndarray:
+    """``(F, 3)`` intrinsic angles in ``order`` completed to three axes (``'X'`` -> ``'XZY'``)."""
     full = order + "".join(a for a in "ZXY" if a not in order)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # gimbal lock: still a valid decomposition
-        angles = Rotation.from_quat(quats).as_euler(full, degrees=True)
-    return bool(np.abs(angles[:, len(order):]).max() < 1e-7)
+        warnings.simplefilter("ignore", UserWarning)  # gimbal lock: scipy still returns a valid decomposition
+        return Rotation.from_quat(quats).as_euler(full, degrees=True)
 
 
 def depth_first(skeleton: Skeleton) -> list[int]:
@@ -155,10 +159,7 @@ def _channel_values(motion: Motion, j: int, channels: tuple[str, ...]) -> np.nda
         columns[c] = motion.translations[:, j, axis]
     order = "".join(c[0] for c in channels if c in ROTATION_CHANNELS)
     if order and motion.n_frames:
-        full = order + "".join(a for a in "ZXY" if a not in order)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)  # gimbal lock: still a valid decomposition
-            angles = Rotation.from_quat(motion.rotations[:, j]).as_euler(full, degrees=True)
+        angles = _euler_degrees(motion.rotations[:, j], order)
         for k, axis in enumerate(order):
             columns[f"{axis}rotation"] = angles[:, k]
     return np.stack([columns[c] for c in channels], axis=1) if channels else np.zeros((motion.n_frames, 0))
