@@ -18,6 +18,8 @@ from dualmotion.errors import DualMotionError
 # Pipeline order, which is also the order ``--help`` lists them in.
 COMMAND_MODULES = [
     "dualmotion.io.commands",
+    "dualmotion.database.commands",
+    "dualmotion.sketch.commands",
     "dualmotion.compose.commands",
     "dualmotion.evaluate.commands",
     "dualmotion.server.commands",

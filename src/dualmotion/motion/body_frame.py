@@ -2,17 +2,15 @@
 
 Heading is a yaw about +Y: 0 when the character faces +Z, positive turning
 +Z toward +X, ``yaw = atan2(forward_x, forward_z)``. Forward is the root's
-forward direction (``cross(left_hip - right_hip, up)``, left and up taken in
-the root's own frame) turned by the root's world rotation and projected on
-the ground. In the body frame the character faces +Z, its left is +X and up
-is +Y.
+rest forward, ``cross(left_hip - right_hip, up)`` in the rest pose, turned
+by the root's world rotation and projected on the ground. In the body frame
+the character faces +Z, its left is +X and up is +Y.
 
-Rest poses differ (Bandai Namco's bones lie along their local X, the iClone
-rig rests lying down in Z-up), so the root's own left and up are measured
-over the motion rather than read off a rest pose: the hip-to-hip vector
-and world +Y expressed in the root's frame, averaged over the frames. For
-an upright rest pose with hips fixed to the root (CMU ASF) this is exactly
-``cross(left_hip - right_hip, +Y)`` at rest.
+"Up" is the rest pose's own up: the axis (+-X, +-Y or +-Z) nearest the
+direction from the root to the neck at rest. That is +Y for upright rest
+poses (CMU, the iClone rig) and +X for Bandai Namco, whose bones lie along
+their local X. The heading of a frame depends on that frame alone, so a
+window's heading is the same whether computed alone or within its clip.
 """
 
 from __future__ import annotations
@@ -35,13 +33,27 @@ def heading(world_quats: np.ndarray, profile: SkeletonProfile, skeleton: Skeleto
     >>> positions, world = forward_kinematics(s.parents, m.translations, m.rotations)  # doctest: +SKIP
     >>> yaw = heading(world, detect_profile(s), s)                                     # doctest: +SKIP
     """
-    root = Rotation.from_quat(world_quats[:, profile.root])
-    across = (_offset_from(skeleton, world_quats, profile.root, profile.left_hip)
-              - _offset_from(skeleton, world_quats, profile.root, profile.right_hip))
-    left_in_root = root.inv().apply(across).mean(axis=0)
-    up_in_root = root.inv().apply(UP).reshape(-1, 3).mean(axis=0)
-    forward = root.apply(np.cross(left_in_root, up_in_root)).reshape(-1, 3)
+    forward = Rotation.from_quat(world_quats[:, profile.root]).apply(rest_forward(profile, skeleton))
+    forward = forward.reshape(-1, 3)
     return np.arctan2(forward[:, 0], forward[:, 2])
+
+
+def rest_forward(profile: SkeletonProfile, skeleton: Skeleton) -> np.ndarray:
+    """The root's forward direction in its own frame: ``cross(left_hip - right_hip, up)`` at rest."""
+    rest = rest_positions(skeleton)
+    spine = rest[profile.neck] - rest[profile.root]
+    axis = np.argmax(np.abs(spine))
+    up = np.zeros(3)
+    up[axis] = np.sign(spine[axis])
+    return np.cross(rest[profile.left_hip] - rest[profile.right_hip], up)
+
+
+def rest_positions(skeleton: Skeleton) -> np.ndarray:
+    """Joint positions ``(J, 3)`` with every rotation the identity."""
+    positions = skeleton.offsets.copy()
+    for j in range(1, len(skeleton)):
+        positions[j] += positions[skeleton.parents[j]]
+    return positions
 
 
 def yaw_rotation(yaw: np.ndarray) -> Rotation:
@@ -58,13 +70,3 @@ def to_body_frame(points: np.ndarray, com: np.ndarray, yaw: np.ndarray) -> np.nd
     array([[0., 1., 1.]])
     """
     return yaw_rotation(-np.asarray(yaw)).apply(points - com)
-
-
-def _offset_from(skeleton: Skeleton, world_quats: np.ndarray, ancestor: int, joint: int) -> np.ndarray:
-    """World vector ``(F, 3)`` from ``ancestor`` to ``joint`` along the rest offsets."""
-    vector = np.zeros((len(world_quats), 3))
-    while joint != ancestor:
-        parent = int(skeleton.parents[joint])
-        vector += Rotation.from_quat(world_quats[:, parent]).apply(skeleton.offsets[joint])
-        joint = parent
-    return vector

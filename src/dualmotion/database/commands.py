@@ -1,0 +1,93 @@
+"""``dualmotion db build`` and ``dualmotion db info``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from dualmotion.database.build import build_database
+from dualmotion.database.database import Database
+from dualmotion.database.storage import FORMAT_VERSION
+from dualmotion.motion.profile import read_mapping
+
+
+def register(subparsers) -> None:
+    db = subparsers.add_parser("db", help="build and inspect motion databases",
+                               description="Build windowed motion databases from mocap files, and inspect them.")
+    commands = db.add_subparsers(dest="db_command", metavar="COMMAND", required=True)
+
+    build = commands.add_parser(
+        "build", help="build a database from BVH and ASF/AMC files and folders",
+        description="Import motion files (BVH, CMU AMC with the <subject>.asf beside it; plain or .gz; "
+                    "folders are searched recursively), resample them, cut sliding windows and "
+                    "precompute what retrieval reads, into one .dmdb file.",
+        epilog="example: dualmotion db build ../shared/mocap/cmu-asfamc -o cmu.dmdb")
+    build.add_argument("sources", nargs="+", type=Path, metavar="SOURCE", help="motion file or folder")
+    build.add_argument("-o", "--output", type=Path, required=True, metavar="FILE", help="database file to write")
+    build.add_argument("--fps", type=float, default=30.0, help="frame rate to resample to (default: 30)")
+    build.add_argument("--window", type=int, default=100, metavar="L", help="window length in frames (default: 100)")
+    build.add_argument("--stride", type=int, default=10, help="frames between window starts (default: 10)")
+    build.add_argument("--descriptions", type=Path, metavar="TSV",
+                       help="clip descriptions (clip<TAB>description<TAB>fps); default: "
+                            "cmu-clip-descriptions.tsv in or above a source folder, if any")
+    build.add_argument("--mapping", type=Path, metavar="JSON",
+                       help="skeleton roles for rigs DualMotion does not recognise: a JSON object "
+                            'from role to joint name, e.g. {"root": "pelvis", "head": "head", ...}')
+    build.set_defaults(run=run_build)
+
+    info = commands.add_parser("info", help="describe a database: clips, frames, windows, skeletons, size",
+                               description="Describe a motion database (default: the embedded CMU database).")
+    info.add_argument("--db", type=Path, metavar="FILE", help="database file (default: the embedded one)")
+    info.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    info.set_defaults(run=run_info)
+
+
+def run_build(args: argparse.Namespace) -> None:
+    began = time.perf_counter()
+    mapping = read_mapping(args.mapping) if args.mapping else None
+    report = build_database(args.sources, args.output, args.fps, args.window, args.stride,
+                            args.descriptions, mapping, progress=True)
+    db = report.database
+    print(f"wrote {args.output}: {len(db.clips)} clips, {db.com.shape[0]:,} frames, {db.n_windows:,} windows, "
+          f"{_megabytes(args.output)} in {time.perf_counter() - began:.1f} s")
+    if report.skipped:
+        print(f"left out {len(report.skipped)} clips shorter than {db.window_length} frames at {db.fps:g} fps: "
+              f"{', '.join(report.skipped)}")
+    if report.tposes_dropped:
+        print(f"dropped the leading T-pose frame of {', '.join(report.tposes_dropped)}")
+    print(f"descriptions: {report.descriptions or 'none found'}")
+
+
+def run_info(args: argparse.Namespace) -> None:
+    db = Database.open(args.db) if args.db else Database.open_default()
+    info = describe(db)
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return
+    print(f"database   {info['path']} ({_megabytes(db.path)}, format {info['format_version']})")
+    print(f"clips      {info['clips']} from {', '.join(info['sources'])}")
+    print(f"frames     {info['frames']:,} at {info['fps']:g} fps ({info['frames'] / info['fps'] / 60:.1f} min)")
+    print(f"windows    {info['windows']:,} of {info['window_length']} frames every {info['stride']}")
+    print(f"skeletons  {len(info['skeletons'])}")
+    for k, s in enumerate(info["skeletons"]):
+        clips = s["clips"]
+        print(f"  {k:>3}  {s['joints']:>3} joints, root {s['root']!r}, {len(clips)} clips "
+              f"({', '.join(clips[:3])}{', ...' if len(clips) > 3 else ''})")
+
+
+def describe(db: Database) -> dict:
+    """What ``db info --json`` prints."""
+    return {
+        "path": str(db.path), "bytes": db.path.stat().st_size, "format_version": FORMAT_VERSION,
+        "clips": len(db.clips), "frames": int(db.com.shape[0]), "windows": db.n_windows,
+        "fps": db.fps, "window_length": db.window_length, "stride": db.stride, "sources": db.sources,
+        "skeletons": [{"joints": len(s), "root": s.names[p.root],
+                       "clips": [c.id for c in db.clips if c.skeleton == k]}
+                      for k, (s, p) in enumerate(zip(db.skeletons, db.profiles))],
+    }
+
+
+def _megabytes(path: Path) -> str:
+    return f"{Path(path).stat().st_size / 1e6:.1f} MB"

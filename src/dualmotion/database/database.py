@@ -1,0 +1,196 @@
+"""A windowed motion database, read from one memory-mapped ``.dmdb`` file.
+
+Per-frame data is stored once per clip and concatenated over clips: clip
+``c`` owns rows ``clips[c].frame_offset : clips[c].frame_offset +
+clips[c].frames`` of ``com``, ``heading`` and ``limbs``. A window is an
+index range, ``window_start[w]`` frames into clip ``window_clip[w]``, so
+memory grows with the frames, not with the windows. Everything is in
+metres with the floor at y = 0 (estimated per clip from the feet).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from dualmotion.errors import DatabaseError, ProfileError
+from dualmotion.motion.motion import Motion
+from dualmotion.motion.profile import SkeletonProfile, detect_profile
+from dualmotion.motion.skeleton import Skeleton
+from dualmotion.database.storage import read_dmdb
+
+LIMBS = ("head", "left_hand", "right_hand")
+# Local rotations are stored as int16 quaternions, component x QUATERNION_SCALE:
+# half the size of float32, and a turn of at most 6e-5 rad per joint, which
+# moves a hand less than 0.3 mm at the end of the whole chain.
+QUATERNION_SCALE = 32767
+DEFAULT_PATH = Path(__file__).resolve().parent / "data" / "default.dmdb"
+
+
+@dataclass(frozen=True)
+class Clip:
+    """One source motion in a database."""
+
+    id: str  # the source's file name without suffixes, e.g. '02_01'
+    source: str  # the file it was built from, as the build was given it
+    description: str  # from the CMU clip descriptions, '' when there is none
+    skeleton: int  # index into Database.skeletons and Database.profiles
+    frames: int
+    frame_offset: int  # its first row in the per-frame arrays
+
+
+class Database:
+    """Windows of ``window_length`` frames over every clip, with what retrieval reads.
+
+    >>> db = Database.open_default()
+    >>> db.fps, db.window_length, db.window_ids[0]               # doctest: +SKIP
+    (30.0, 100, '01_01@0')
+    >>> db.global_trajectories().shape                            # doctest: +SKIP
+    (W, 100, 2)
+    >>> db.window_motion(db.window_index("02_01@10")).n_frames    # doctest: +SKIP
+    100
+    """
+
+    def __init__(self, path: Path, header: dict, arrays: dict[str, np.ndarray]):
+        self.path = path
+        try:
+            self.fps = float(header["fps"])
+            self.window_length = int(header["window_length"])
+            self.stride = int(header["stride"])
+            self.sources = list(header["sources"])
+            self.skeletons = [_skeleton(s) for s in header["skeletons"]]
+            self.profiles = [detect_profile(s, p["profile"]) for s, p in zip(self.skeletons, header["skeletons"])]
+            clips = header["clips"]
+            self.clips = [Clip(c["id"], c["source"], c["description"], c["skeleton"], c["frames"],
+                               c["frame_offset"]) for c in clips]
+            self._moving = [np.array(c["moving_joints"], int) for c in clips]
+            self._rotation_offset = [c["rotation_offset"] for c in clips]
+            self._translation_offset = [c["translation_offset"] for c in clips]
+            self.com, self.heading, self.limbs = arrays["com"], arrays["heading"], arrays["limbs"]
+            self._rotations, self._translations = arrays["rotations"], arrays["translations"]
+            self.window_clip, self.window_start = arrays["window_clip"], arrays["window_start"]
+            if tuple(header["limbs"]) != LIMBS:
+                raise ValueError(f"limbs {header['limbs']}, expected {list(LIMBS)}")
+            self._check_sizes()
+        except (KeyError, TypeError, ValueError, IndexError, ProfileError) as error:
+            raise DatabaseError(f"{path}: damaged database ({type(error).__name__}: {error})") from None
+        self.n_windows = len(self.window_clip)
+        self.window_ids = [f"{self.clips[c].id}@{s}" for c, s in zip(self.window_clip.tolist(), self.window_start.tolist())]
+        self._window_of = {w: i for i, w in enumerate(self.window_ids)}
+        self._clip_of = {c.id: i for i, c in enumerate(self.clips)}
+
+    def _check_sizes(self) -> None:
+        """Raise ValueError unless every array has the rows the clips say."""
+        frames = sum(c.frames for c in self.clips)
+        rotations = sum(c.frames * len(self.skeletons[c.skeleton]) for c in self.clips)
+        translations = sum(c.frames * len(m) for c, m in zip(self.clips, self._moving))
+        shapes = {"com": (self.com.shape, (frames, 3)), "heading": (self.heading.shape, (frames,)),
+                  "limbs": (self.limbs.shape, (frames, len(LIMBS), 3)),
+                  "rotations": (self._rotations.shape, (rotations, 4)),
+                  "translations": (self._translations.shape, (translations, 3)),
+                  "window_start": (self.window_start.shape, self.window_clip.shape)}
+        for name, (shape, expected) in shapes.items():
+            if shape != expected:
+                raise ValueError(f"{name} has shape {shape}, expected {expected}")
+        if len(self.window_clip) and not (0 <= self.window_clip.min() and self.window_clip.max() < len(self.clips)):
+            raise ValueError("windows refer to clips that do not exist")
+
+    @classmethod
+    def open(cls, path: str | Path) -> Database:
+        """The database in ``path`` (raises :class:`DatabaseError` if it is not a readable one)."""
+        path = Path(path)
+        return cls(path, *read_dmdb(path))
+
+    @classmethod
+    def open_default(cls) -> Database:
+        """The database shipped with DualMotion: every CMU ASF/AMC clip we have."""
+        if not DEFAULT_PATH.is_file():
+            raise DatabaseError(f"the default database {DEFAULT_PATH} is missing; "
+                                "rebuild it with 'python -m dualmotion.database.default'")
+        return cls.open(DEFAULT_PATH)
+
+    def window_index(self, window_id: str) -> int:
+        """Index of the window called ``clip_id@start_frame``.
+
+        >>> db.window_index("02_01@20")  # doctest: +SKIP
+        """
+        w = self._window_of.get(window_id)
+        if w is not None:
+            return w
+        clip, _, start = window_id.rpartition("@")
+        if clip not in self._clip_of:
+            raise DatabaseError(f"unknown window {window_id!r}: no clip {clip or window_id!r} in the database")
+        c = self._clip_of[clip]
+        last = self.clips[c].frames - self.window_length
+        raise DatabaseError(f"unknown window {window_id!r}: windows of clip {clip!r} start at frames "
+                            f"0, {self.stride}, ... up to {last - last % self.stride}, not {start!r}")
+
+    def window_rows(self) -> np.ndarray:
+        """Rows ``(W, L)`` of every window's frames in the per-frame arrays."""
+        offsets = np.array([c.frame_offset for c in self.clips], np.int64)
+        first = offsets[self.window_clip] + self.window_start
+        return first[:, None] + np.arange(self.window_length)
+
+    def global_trajectories(self) -> np.ndarray:
+        """Ground-plane ``(x, z)`` of the centre of mass ``(W, L, 2)``, each window
+        starting at the origin."""
+        path = self.com[self.window_rows()][..., [0, 2]]
+        return path - path[:, :1]
+
+    def limb_trajectories(self, limb: str) -> np.ndarray:
+        """``(W, L, 3)`` path of ``limb`` (one of :data:`LIMBS`) relative to the
+        centre of mass, in the body frame."""
+        if limb not in LIMBS:
+            raise DatabaseError(f"unknown limb {limb!r}; limbs are {', '.join(LIMBS)}")
+        return self.limbs[self.window_rows(), LIMBS.index(limb)]
+
+    def clip_motion(self, c: int, start: int = 0, stop: int | None = None) -> Motion:
+        """Frames ``start:stop`` of clip ``c`` as stored: world placement, floor at y = 0."""
+        clip = self.clips[c]
+        skeleton = self.skeletons[clip.skeleton]
+        n, j, moving = clip.frames, len(skeleton), self._moving[c]
+        start, stop, _ = slice(start, stop).indices(n)
+        first = self._rotation_offset[c]
+        rotations = self._rotations[first:first + n * j].reshape(n, j, 4)[start:stop].astype(float)
+        rotations /= np.linalg.norm(rotations, axis=-1, keepdims=True)  # also undoes QUATERNION_SCALE
+        translations = np.repeat(skeleton.offsets[None], stop - start, axis=0)
+        first = self._translation_offset[c]
+        stored = self._translations[first:first + n * len(moving)].reshape(n, len(moving), 3)
+        translations[:, moving] = stored[start:stop]
+        return Motion(skeleton, self.fps, translations, rotations, clip.id)
+
+    def window_motion(self, w: int) -> Motion:
+        """Window ``w`` normalised: its centre of mass starts above the origin
+        (x = z = 0), floor at y = 0, heading as captured."""
+        if not 0 <= w < self.n_windows:
+            raise DatabaseError(f"no window {w}: the database has windows 0 to {self.n_windows - 1}")
+        c, start = int(self.window_clip[w]), int(self.window_start[w])
+        motion = self.clip_motion(c, start, start + self.window_length)
+        # Joint 0 is the root of the hierarchy: moving it moves the whole body.
+        motion.translations[:, 0, [0, 2]] -= self.com[self.clips[c].frame_offset + start, [0, 2]]
+        motion.name = self.window_ids[w]
+        return motion
+
+    def profile_of(self, w: int) -> SkeletonProfile:
+        """The skeleton profile of window ``w``."""
+        return self.profiles[self.clips[int(self.window_clip[w])].skeleton]
+
+
+def skeleton_json(skeleton: Skeleton, profile: SkeletonProfile) -> dict:
+    """The header form of a skeleton and its profile (floats kept exactly)."""
+    return {
+        "names": list(skeleton.names),
+        "parents": skeleton.parents.tolist(),
+        "offsets": skeleton.offsets.tolist(),
+        "channels": [list(c) for c in skeleton.channels],
+        "end_sites": {str(j): e.tolist() for j, e in skeleton.end_sites.items()},
+        "profile": profile.names(),
+    }
+
+
+def _skeleton(data: dict) -> Skeleton:
+    return Skeleton(tuple(data["names"]), np.array(data["parents"], int), np.array(data["offsets"], float),
+                    tuple(tuple(c) for c in data["channels"]),
+                    {int(j): np.array(e, float) for j, e in data["end_sites"].items()})
