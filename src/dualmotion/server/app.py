@@ -24,6 +24,11 @@ from dualmotion.server.static import check_three, serve_page
 
 # Input errors the engine raises, by HTTP status; any other DualMotionError is a 422.
 STATUS = {UnknownDesign: 404, StaleRevision: 409, NoSuchStep: 409}
+# What every 4xx answer looks like; declared so that the OpenAPI schema does
+# not promise FastAPI's default list of validation errors instead.
+ERROR_RESPONSES = {"4XX": {"description": "The request was wrong: a readable message says how", "content": {
+    "application/json": {"schema": {"type": "object", "required": ["detail"], "additionalProperties": False,
+                                    "properties": {"detail": {"type": "string"}}}}}}}
 
 
 def create_app(db: Any, designs_path: str | Path) -> FastAPI:
@@ -36,7 +41,7 @@ def create_app(db: Any, designs_path: str | Path) -> FastAPI:
         yield
         store.close()
 
-    app = FastAPI(title="DualMotion", version=__version__, lifespan=lifespan,
+    app = FastAPI(title="DualMotion", version=__version__, lifespan=lifespan, responses=ERROR_RESPONSES,
                   description="Sketch rough strokes, get character animation from real motion capture.")
     app.state.db = db
     app.state.designs = store
