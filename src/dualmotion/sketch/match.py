@@ -1,0 +1,34 @@
+"""One retrieval result: which window, how close, where to draw its shadow, how it is placed."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class Match:
+    """A window retrieved for a stroke.
+
+    ``distance`` is the Fréchet distance to the stroke (pixels, or metres for
+    a ground-space query); ``polyline (P, 2)`` the placed candidate's frames
+    in the stroke's canvas pixels, for drawing its shadow (points behind the
+    eye left out); ``placement`` ``{"translation": [x, 0, z], "yaw": radians}``
+    for the global stage and the one-stage baseline, None for a limb.
+
+    >>> match.to_json()["window"]  # doctest: +SKIP
+    '02_01@40'
+    """
+
+    window: str
+    clip: str
+    start: int
+    distance: float
+    polyline: np.ndarray
+    placement: dict | None
+
+    def to_json(self) -> dict:
+        """The CLI's and the server's form: plain numbers and lists."""
+        return {"window": self.window, "clip": self.clip, "start": self.start, "distance": self.distance,
+                "polyline": self.polyline.tolist(), "placement": self.placement}

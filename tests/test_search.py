@@ -1,0 +1,218 @@
+"""The fast top-k search returns exactly what brute force returns, on random and real queries.
+
+Brute force here builds every window's candidate curve with plain numpy and
+scipy (its own projection, placement and turning), computes every distance
+with the kernel left to run to the end, and sorts by (distance, window).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from dualmotion.database import LIMBS, Database
+from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
+from dualmotion.sketch.bounds import projected_bounds
+from dualmotion.sketch.frechet import frechet, frechet_reference
+from dualmotion.sketch.index import global_paths, ground_paths, limb_paths
+from dualmotion.sketch.search import top_k
+from dualmotion.sketch.stroke import clean_stroke, resample
+from dualmotion.sketch.turn import heading_of, prefix_heading
+
+N = 64
+
+
+@pytest.fixture(scope="module")
+def db() -> Database:
+    return Database.open_default()
+
+
+def best_k(distances: np.ndarray, k: int) -> tuple[list[int], np.ndarray]:
+    order = np.lexsort((np.arange(len(distances)), distances))
+    order = [int(w) for w in order if np.isfinite(distances[w])][:k]
+    return order, distances[order]
+
+
+def distances_to(stroke: np.ndarray, curves, partial: bool) -> np.ndarray:
+    return np.array([np.inf if c is None else frechet(stroke, c, partial) for c in curves])
+
+
+def projected_curves(points: np.ndarray, camera: Camera) -> list:
+    """Every window's ``(W, L, 3)`` points on the canvas, resampled in pixels (None: behind the eye)."""
+    pixels, in_front = camera.project(points.reshape(-1, 3))
+    pixels, in_front = pixels.reshape(*points.shape[:2], 2), in_front.reshape(points.shape[:2])
+    return [resample(p, N) if f.all() else None for p, f in zip(pixels, in_front)]
+
+
+def on_ground(paths: np.ndarray) -> np.ndarray:
+    return np.stack([paths[..., 0], np.zeros(paths.shape[:-1]), paths[..., 1]], axis=-1)
+
+
+def brute_global(db, points_px, camera, space, partial, turn=True) -> np.ndarray:
+    stroke_px = clean_stroke(points_px)
+    start = camera.unproject_to_ground(stroke_px[:1])[0]
+    if space == "screen":
+        curves = projected_curves(on_ground(global_paths(db).points.astype(float)) + start, camera)
+        return distances_to(resample(stroke_px, N), curves, partial)
+    stroke = resample(camera.unproject_to_ground(stroke_px)[:, [0, 2]], N)
+    ground = ground_paths(db)
+    curves = ground.curves.astype(float)
+    yaws = np.zeros(len(curves))
+    if turn:
+        reach = np.linalg.norm(np.diff(stroke, axis=0), axis=1).sum()
+        own = ([prefix_heading(c, length, reach) for c, length in zip(curves, ground.lengths)] if partial
+               else ground.headings)
+        yaws = heading_of(stroke - stroke[0], N - 1) - np.asarray(own)
+    turned = Rotation.from_rotvec(np.outer(np.repeat(yaws, N), [0, 1, 0])).apply(on_ground(curves).reshape(-1, 3))
+    placed = turned.reshape(-1, N, 3)[..., [0, 2]] + stroke[0]
+    return distances_to(stroke, placed, partial)
+
+
+def brute_local(db, limb, points_px, camera, partial) -> np.ndarray:
+    curves = projected_curves(db.limb_trajectories(limb).astype(float), camera)
+    return distances_to(resample(clean_stroke(points_px), N), curves, partial)
+
+
+def brute_one_stage(db, limb, points_px, camera, placement, partial) -> np.ndarray:
+    rows = db.window_rows()
+    com = db.com[rows].astype(float)
+    com[..., [0, 2]] -= com[:, :1, [0, 2]]
+    heading = Rotation.from_euler("y", db.heading[rows].astype(float).reshape(-1, 1))
+    world = com + heading.apply(db.limb_trajectories(limb).astype(float).reshape(-1, 3)).reshape(com.shape)
+    world = world.astype(np.float32).astype(float)  # candidates are kept as float32, like the database
+    place = Rotation.from_euler("y", placement["yaw"])
+    placed = place.apply(world.reshape(-1, 3)).reshape(world.shape) + placement["translation"]
+    return distances_to(resample(clean_stroke(points_px), N), projected_curves(placed, camera), partial)
+
+
+def assert_same(matches, distances, k):
+    windows, expected = best_k(distances, k)
+    assert [m.window for m in matches] == [DB_IDS[w] for w in windows]
+    assert np.allclose([m.distance for m in matches], expected, rtol=1e-9, atol=0)
+
+
+DB_IDS: list[str] = []
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _ids(db):
+    DB_IDS[:] = db.window_ids
+
+
+def smooth_noise(rng, n, scale):
+    """Wobble a hand adds: a few slow waves plus jitter, ``scale`` pixels."""
+    t = np.linspace(0, 1, n)[:, None]
+    waves = sum(rng.normal(0, scale, 2) * np.sin(2 * np.pi * (f * t + rng.uniform())) for f in (0.5, 1, 2))
+    return waves + rng.normal(0, scale / 4, (n, 2))
+
+
+def global_view(rng) -> Camera:
+    return Orbit((rng.uniform(-1, 1), 0.0, rng.uniform(-1, 1)), rng.uniform(-math.pi, math.pi),
+                 rng.uniform(0.4, 1.2), rng.uniform(4, 10)).camera(1280, 800)
+
+
+def drawn_global(db, rng, camera) -> np.ndarray:
+    """A real window's centre-of-mass path, started at the view's target, as a hand would draw it."""
+    w = rng.integers(db.n_windows)
+    path = on_ground(global_paths(db).points[w].astype(float)) + camera_target(camera)
+    pixels, _ = camera.project(path)
+    return pixels + smooth_noise(rng, len(pixels), rng.uniform(1, 8))
+
+
+def camera_target(camera: Camera) -> np.ndarray:
+    return camera.unproject_to_ground([[camera.width / 2, camera.height / 2]])[0]
+
+
+def random_stroke(rng, camera) -> np.ndarray:
+    steps = rng.normal(0, 6, (rng.integers(5, 120), 2)) + rng.normal(0, 4, 2)
+    return np.cumsum(steps, axis=0) + [camera.width / 2, camera.height / 2]
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("space", ["screen", "ground"])
+def test_global_equals_brute_force(db, seed, space):
+    rng = np.random.default_rng(seed)
+    camera = global_view(rng)
+    partial = seed % 2 == 1
+    k = int(rng.choice([1, 5, 12]))
+    for points in (drawn_global(db, rng, camera), random_stroke(rng, camera)):
+        matches = query_global(db, points, camera, space=space, k=k, partial=partial)
+        assert_same(matches, brute_global(db, points, camera, space, partial), k)
+
+
+@pytest.mark.parametrize("partial", [False, True])
+def test_ground_without_turning_equals_brute_force(db, partial):
+    rng = np.random.default_rng(11)
+    camera = global_view(rng)
+    points = drawn_global(db, rng, camera)
+    matches = query_global(db, points, camera, space="ground", partial=partial, turn=False)
+    assert_same(matches, brute_global(db, points, camera, "ground", partial, turn=False), 5)
+
+
+@pytest.mark.parametrize("limb", LIMBS)
+@pytest.mark.parametrize("seed", range(3))
+def test_local_equals_brute_force(db, limb, seed):
+    rng = np.random.default_rng(100 + seed)
+    camera = local_camera(rng.uniform(1.5, 4), rng.uniform(-math.pi, math.pi), rng.uniform(-0.5, 0.8), 800, 600)
+    w = rng.integers(db.n_windows)
+    drawn, _ = camera.project(db.limb_trajectories(limb)[w].astype(float))
+    drawn += smooth_noise(rng, len(drawn), rng.uniform(1, 6))
+    for points, partial in ((drawn, seed == 1), (random_stroke(rng, camera), seed != 1)):
+        matches = query_local(db, limb, points, camera, k=5, partial=partial)
+        assert_same(matches, brute_local(db, limb, points, camera, partial), 5)
+
+
+@pytest.mark.parametrize("limb", LIMBS)
+def test_one_stage_equals_brute_force(db, limb):
+    rng = np.random.default_rng(200)
+    camera = Orbit((0.5, 1.0, -0.5), 0.7, 0.3, 5.0).camera(1024, 768)
+    placement = {"translation": [0.5, 0.0, -0.5], "yaw": 0.9}
+    points = random_stroke(rng, camera)
+    for partial in (False, True):
+        matches = query_one_stage_limb(db, limb, points, camera, placement, k=5, partial=partial)
+        assert_same(matches, brute_one_stage(db, limb, points, camera, placement, partial), 5)
+
+
+def test_close_camera_with_windows_behind_the_eye(db):
+    # Low over the ground, looking across it: many paths pass behind the eye and are not candidates.
+    camera = Camera.look_at([0, 0.4, 1.0], [0, 0, -3], [0, 1, 0], 70, 800, 600)
+    points = np.array([[400.0, 590.0], [420.0, 450.0], [430.0, 380.0]])
+    distances = brute_global(db, points, camera, "screen", False)
+    assert np.isinf(distances).any() and np.isfinite(distances).any()
+    assert_same(query_global(db, points, camera, k=20), distances, 20)
+
+
+def test_ties_go_to_the_earlier_window():
+    rng = np.random.default_rng(5)
+    base = np.cumsum(rng.normal(0, 0.1, (30, 100, 2)), axis=1).astype(np.float32)
+    points = np.ascontiguousarray(np.concatenate([base, base, base[:7]]))  # windows w, w + 30, w + 60 equal
+    boxes = np.hstack([np.insert(points.min(axis=1), 1, 0, axis=1), np.insert(points.max(axis=1), 1, 0, axis=1)])
+    camera = Camera.look_at([0, 6, 6], [0, 0, 0], [0, 1, 0], 50, 800, 600)
+    m = np.ascontiguousarray(camera.view_projection)
+    for seed in range(20):
+        stroke = resample(random_stroke(np.random.default_rng(seed), camera), N)
+        for partial in (False, True):
+            bounds = projected_bounds(points, boxes, m, 800.0, 600.0, stroke, partial)
+            for k in (1, 4, 9, 67, 100):
+                found, distances = top_k(points, True, m, 800.0, 600.0, np.zeros(1), np.zeros(1), stroke,
+                                         bounds, k, partial)
+                curves = projected_curves(on_ground(points.astype(float)), camera)
+                expected, expected_d = best_k(distances_to(stroke, curves, partial), k)
+                assert found.tolist() == expected
+                assert np.allclose(distances, expected_d, rtol=1e-9, atol=0)
+
+
+def test_kernel_distances_are_the_papers_recurrence(db):
+    rng = np.random.default_rng(8)
+    camera = global_view(rng)
+    points = drawn_global(db, rng, camera)
+    stroke_px = clean_stroke(points)
+    start = camera.unproject_to_ground(stroke_px[:1])[0]
+    matches = query_global(db, points, camera, k=3)
+    for m in matches:
+        path = on_ground(global_paths(db).points[db.window_index(m.window)].astype(float)) + start
+        curve = resample(camera.project(path)[0], N)
+        assert frechet_reference(resample(stroke_px, N), curve) == pytest.approx(m.distance, rel=1e-12)
