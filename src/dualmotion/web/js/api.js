@@ -1,0 +1,86 @@
+// The JSON API of `dualmotion serve` (ARCHITECTURE.md, "HTTP API"): one small
+// function per endpoint. Every failure becomes an ApiError whose message is
+// readable as it stands, so callers can show it in a toast.
+//
+//   const { matches } = await queryGlobal({ points, camera, partial: true });
+//   const motion = await compose({ global: { window, placement }, limbs: {} });
+
+export class ApiError extends Error {
+  constructor(message, status) {
+    super(message);
+    this.name = 'ApiError';
+    this.status = status;
+  }
+}
+
+// FastAPI answers 422 with a list of {loc, msg}; everything else with a string.
+function describe(detail) {
+  if (typeof detail === 'string') return detail;
+  if (Array.isArray(detail)) {
+    return detail.map((d) => `${(d.loc || []).filter((p) => p !== 'body').join('.')}: ${d.msg}`).join('; ');
+  }
+  return JSON.stringify(detail);
+}
+
+async function request(method, path, body, { signal, keepalive = false } = {}) {
+  const init = { method, signal, keepalive, headers: {} };
+  if (body instanceof FormData) {
+    init.body = body;
+  } else if (body !== undefined) {
+    init.body = JSON.stringify(body);
+    init.headers['Content-Type'] = 'application/json';
+  }
+  let response;
+  try {
+    response = await fetch(path, init);
+  } catch (error) {
+    if (error.name === 'AbortError') throw error;
+    throw new ApiError(`The server cannot be reached (${method} ${path}). Is "dualmotion serve" still running?`, 0);
+  }
+  if (!response.ok) {
+    let message = `${response.status} ${response.statusText}`;
+    try {
+      message = describe((await response.json()).detail);
+    } catch { /* not JSON: keep the status line */ }
+    throw new ApiError(message, response.status);
+  }
+  return response.json();
+}
+
+const post = (path, body, options) => request('POST', path, body, options);
+const get = (path, options) => request('GET', path, undefined, options);
+
+export const info = () => get('/api/info');
+
+export function windowMotion(window, placement) {
+  const [x, , z] = placement.translation;
+  const query = new URLSearchParams({ x, z, yaw: placement.yaw });
+  return get(`/api/windows/${encodeURIComponent(window)}/motion?${query}`);
+}
+
+export const queryGlobal = ({ points, camera, partial, signal }) =>
+  post('/api/query/global', { points, camera, space: 'ground', k: 5, partial }, { signal });
+
+export const queryLocal = ({ limb, points, camera, partial, signal }) =>
+  post('/api/query/local', { limb, points, camera, k: 5, partial }, { signal });
+
+export const queryOneStageLimb = ({ limb, points, camera, placement, partial, signal }) =>
+  post('/api/query/one-stage-limb', { limb, points, camera, placement, k: 5, partial }, { signal });
+
+export const compose = (choice) => post('/api/compose', choice);
+
+export function uploadReference(file) {
+  const form = new FormData();
+  form.append('file', file, file.name);
+  return post('/api/reference', form);
+}
+
+export const listDesigns = () => get('/api/designs');
+export const createDesign = (name) => post('/api/designs', name ? { name } : {});
+export const getDesign = (id) => get(`/api/designs/${id}`);
+export const addStep = (id, body) => post(`/api/designs/${id}/steps`, body);
+// keepalive: a camera saved as the page closes still arrives.
+export const putCamera = (id, body) => request('PUT', `/api/designs/${id}/camera`, body, { keepalive: true });
+export const undo = (id) => post(`/api/designs/${id}/undo`);
+export const redo = (id) => post(`/api/designs/${id}/redo`);
+export const exportUrl = (id) => `/api/designs/${id}/export.bvh`;

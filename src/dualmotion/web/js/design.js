@@ -1,0 +1,149 @@
+// The design being edited, kept on the server as it happens: every step is
+// POSTed (and committed) before the page moves on, camera moves are PUT a
+// moment after they stop, undo and redo run on the server's history. Calls
+// run one at a time in order, so revisions never race. The design is
+// created on its first step, so opening the page does not litter the list.
+//
+//   const design = new DesignStore({ changed: (d, why) => {}, error: (e) => {} });
+//   await design.open(id);
+//   await design.step('Global stroke', state);
+//   design.saveCamera(cameraState);
+//   await design.undo();
+
+import * as api from './api.js';
+
+const CAMERA_DELAY = 400; // ms after the last camera move
+const STORAGE_KEY = 'dualmotion.design';
+const NAME_TIME = { month: 'short', day: 'numeric', hour: '2-digit', minute: '2-digit' };
+
+export const emptyState = (mode = 'two-stage') => ({
+  mode, stage: 'global', limb: 'left_hand', global: null, limbs: {}, camera_state: {},
+});
+
+/**
+ * The design id and mode the URL asks for. Without either, the last design of
+ * this browser; a mode without a design asks for a new design in that mode.
+ */
+export function requestedDesign() {
+  const params = new URLSearchParams(location.search);
+  const id = params.get('design') ?? (params.has('mode') ? null : localStorage.getItem(STORAGE_KEY));
+  return { id: id && /^[\w-]+$/.test(id) ? id : null, mode: params.get('mode') };
+}
+
+/** Put the design (or none) and the mode in the URL and remember it. */
+export function rememberDesign(id, mode) {
+  const params = new URLSearchParams(location.search);
+  if (id) params.set('design', id); else params.delete('design');
+  if (mode === 'one-stage') params.set('mode', 'one-stage'); else params.delete('mode');
+  const query = params.toString();
+  history.replaceState(null, '', `${location.pathname}${query ? `?${query}` : ''}`);
+  if (id) localStorage.setItem(STORAGE_KEY, id); else localStorage.removeItem(STORAGE_KEY);
+}
+
+export class DesignStore {
+  constructor({ changed, error, saving }) {
+    this.changed = changed;
+    this.error = error;
+    this.saving = saving;
+    this.design = null;
+    this.queue = Promise.resolve();
+    this.cameraTimer = 0;
+    this.cameraState = null;
+    this.busy = 0;
+  }
+
+  get id() {
+    return this.design?.id ?? null;
+  }
+
+  // Run `task` after everything queued before it; its failure is reported and
+  // rethrown to the caller, the queue itself carries on.
+  enqueue(task) {
+    const run = this.queue.then(async () => {
+      this.busy += 1;
+      this.saving(true);
+      try {
+        return await task();
+      } finally {
+        this.busy -= 1;
+        this.saving(this.busy > 0);
+      }
+    });
+    this.queue = run.catch(() => {});
+    return run.catch((e) => this.failed(e));
+  }
+
+  async failed(e) {
+    if (e.status === 409 && this.design) {
+      // Edited elsewhere (another tab): show what the server has now.
+      this.accept(await api.getDesign(this.design.id), 'conflict');
+      this.error(new Error('This design was changed in another window; showing its latest state.'));
+    } else {
+      this.error(e);
+    }
+    return null;
+  }
+
+  accept(design, why) {
+    this.design = design;
+    this.changed(design, why);
+    return design;
+  }
+
+  /** Open a saved design (its state is applied by the `changed` callback). */
+  open(id) {
+    return this.enqueue(async () => this.accept(await api.getDesign(id), 'open'));
+  }
+
+  /** Leave the current design: the next step starts a new one. */
+  close() {
+    clearTimeout(this.cameraTimer);
+    this.design = null;
+  }
+
+  /** A new undo step; `state` carries the camera too, so a pending camera save is dropped. */
+  step(label, state) {
+    clearTimeout(this.cameraTimer);
+    this.cameraState = null;
+    return this.enqueue(async () => {
+      if (!this.design) this.design = await api.createDesign(`Sketch ${new Date().toLocaleString(undefined, NAME_TIME)}`);
+      const body = { base_revision: this.design.revision, label, state };
+      return this.accept(await api.addStep(this.design.id, body), 'step');
+    });
+  }
+
+  /** Save the view soon: `delay` ms after the last call (drags call this on every move). */
+  saveCamera(cameraState, delay = CAMERA_DELAY) {
+    if (!this.design) return;
+    this.cameraState = cameraState;
+    clearTimeout(this.cameraTimer);
+    this.cameraTimer = setTimeout(() => this.flushCamera(), delay);
+  }
+
+  /** Send a pending camera state now (before a step, say, or when the page hides). */
+  flushCamera() {
+    clearTimeout(this.cameraTimer);
+    const cameraState = this.cameraState;
+    this.cameraState = null;
+    if (!cameraState || !this.design) return this.queue;
+    return this.enqueue(async () => {
+      const body = { base_revision: this.design.revision, camera_state: cameraState };
+      this.design = await api.putCamera(this.design.id, body);
+      return this.design;
+    });
+  }
+
+  undo() {
+    return this.history(api.undo, 'undo');
+  }
+
+  redo() {
+    return this.history(api.redo, 'redo');
+  }
+
+  history(call, why) {
+    if (!this.design) return Promise.resolve(null);
+    this.flushCamera();
+    return this.enqueue(async () => this.accept(await call(this.design.id), why));
+  }
+}

@@ -1,0 +1,561 @@
+// The DualMotion page: wires the view, the pointer, the queries and the
+// design together. The design state (ARCHITECTURE.md, "HTTP API") is the
+// single source of truth for what was drawn and chosen; `ui` holds the view
+// (tool, cameras, timeline), saved as the design's camera_state.
+//
+// For tests and debugging, `window.dualmotion.state()` returns a read-only
+// snapshot: stage, mode, limb, design id, shadows (count and on-screen
+// polylines), chosen windows, frame, pending requests. Nothing else reads it.
+
+import * as api from './api.js';
+import { bindControls, renderControls } from './control_panel.js';
+import { DesignStore, emptyState, rememberDesign, requestedDesign } from './design.js';
+import { applyGlobalCamera, defaultGlobalCamera, isGlobalCamera, orbitGlobal, panGlobal, zoomGlobal } from './global_camera.js';
+import { LimbPath } from './limb_path.js';
+import { LiveQuery } from './live_query.js';
+import { bindLoadDialog, showLoadDialog } from './load_dialog.js';
+import { applyLocalCamera, defaultLocalCamera, isLocalCamera, localPose, orbitLocal, zoomLocal } from './local_camera.js';
+import { Player } from './player.js';
+import { ReferenceView } from './reference_view.js';
+import { cameraJson, createScene } from './scene.js';
+import { anchorPath, pathOnScreen, smoothPath } from './screen_path.js';
+import { Shadows } from './shadows.js';
+import { SkeletonView } from './skeleton_view.js';
+import { StrokeInput } from './stroke_input.js';
+import { Timeline } from './timeline.js';
+import { initToasts, toast, toastError } from './toast.js';
+import { bindToolbar, renderToolbar } from './toolbar.js';
+
+const LIMB_NAMES = { head: 'head', left_hand: 'left hand', right_hand: 'right hand' };
+const MOTION_CACHE = 24;
+
+const $ = (id) => document.querySelector(`[data-testid="${id}"]`);
+const canvas = $('canvas');
+const overlay = document.getElementById('overlay');
+const ctx2d = overlay.getContext('2d');
+const view = createScene(canvas);
+const player = new Player();
+const shadows = new Shadows();
+const timeline = new Timeline(view.scene);
+const limbPath = new LimbPath(view.scene);
+const reference = new ReferenceView(view.scene, $('reference'));
+initToasts($('toasts'));
+
+let state = emptyState();
+const ui = {
+  tool: 'draw',
+  globalCam: defaultGlobalCamera(),
+  localCam: defaultLocalCamera(),
+  target: 'body', // one-stage mode: the path or a limb, all drawn in the global view
+  timeline: false,
+  interval: 10,
+  hovered: -1,
+  saving: false,
+};
+let motion = null; // DisplayMotion of the design's current choice
+let preview = null; // DisplayMotion of a hovered candidate
+let character = null;
+let stroke = null; // the drawn stroke of the current context, anchored (see screen_path.js)
+let session = null; // the stroke being drawn: { context, camera, points, live }
+let pending = 0;
+
+const design = new DesignStore({
+  changed: designChanged,
+  error: toastError,
+  saving: (on) => { ui.saving = on; refreshUi(); },
+});
+
+function track(promise) {
+  pending += 1;
+  return promise.finally(() => { pending -= 1; });
+}
+
+// ---- what is being drawn: the context ----
+
+function context() {
+  if (state.mode === 'one-stage') return ui.target === 'body' ? { kind: 'global' } : { kind: 'one-stage-limb', limb: ui.target };
+  return state.stage === 'local' ? { kind: 'local', limb: state.limb } : { kind: 'global' };
+}
+
+const record = (c) => (c.kind === 'global' ? state.global : state.limbs[c.limb] ?? null);
+const onGround = (c) => c.kind === 'global';
+
+/** The camera the server gets for a context: what the main view renders with right now. */
+function contextCamera(c) {
+  const inverse = c.kind === 'local' ? localPose(ui.localCam).invert() : view.camera.matrixWorldInverse;
+  return cameraJson(view.camera, inverse, view.size);
+}
+
+function syncShadows() {
+  const c = context();
+  const r = record(c);
+  ui.hovered = -1;
+  preview = null;
+  if (r) {
+    shadows.set(r.matches, r.camera, onGround(c));
+    stroke = anchorPath(r.stroke, r.camera, onGround(c));
+  } else {
+    shadows.clear();
+    stroke = null;
+  }
+}
+
+// ---- motions ----
+
+const motions = new Map(); // JSON of a DesignChoice -> Promise<DisplayMotion>
+
+function motionFor(choice) {
+  const key = JSON.stringify(choice);
+  if (!motions.has(key)) {
+    const request = track(api.compose(choice));
+    request.catch(() => motions.delete(key));
+    motions.set(key, request);
+    if (motions.size > MOTION_CACHE) motions.delete(motions.keys().next().value);
+  }
+  return motions.get(key);
+}
+
+function choiceOf(s) {
+  if (!s.global) return null;
+  const limbs = Object.fromEntries(Object.entries(s.limbs).map(([limb, r]) => [limb, r.window]));
+  return { global: { window: s.global.window, placement: s.global.placement }, limbs };
+}
+
+/** The choice with one candidate swapped in: what hovering or choosing it would give. */
+function choiceWith(c, match) {
+  const choice = choiceOf(state);
+  if (c.kind === 'global') {
+    return { global: { window: match.window, placement: match.placement }, limbs: choice?.limbs ?? {} };
+  }
+  return { ...choice, limbs: { ...choice.limbs, [c.limb]: match.window } };
+}
+
+let motionToken = 0;
+
+function refreshMotion() {
+  const choice = choiceOf(state);
+  const token = ++motionToken;
+  if (!choice) {
+    motion = null;
+    showCharacter();
+    return Promise.resolve();
+  }
+  return motionFor(choice).then((m) => {
+    if (token !== motionToken) return;
+    motion = m;
+    showCharacter();
+  }, toastError);
+}
+
+function showCharacter() {
+  const m = preview ?? motion;
+  if (character?.motion !== m) {
+    character?.dispose();
+    character = null;
+    if (m) {
+      character = new SkeletonView(m, { color: preview ? 0x7b8bb0 : 0x4c5d7a });
+      view.scene.add(character.object);
+    }
+  }
+  if (m) player.load(m.frames, m.fps);
+  else player.load(0, 30);
+  if (m && ui.timeline) timeline.show(m, ui.interval);
+  else timeline.hide();
+  const c = context();
+  if (m && c.kind !== 'global') limbPath.show(m, c.limb, c.kind === 'local');
+  else limbPath.hide();
+  if (!m && state.stage === 'local') state.stage = 'global';
+  refreshUi();
+}
+
+// ---- strokes and choices ----
+
+function startStroke() {
+  const c = context();
+  if (c.kind !== 'global' && !motion) {
+    toast('Draw where the character should go first.');
+    return null;
+  }
+  const camera = contextCamera(c);
+  const send = (points, partial, signal) => track(query(c, points, camera, partial, signal));
+  const live = new LiveQuery(send, {
+    partial: (result) => shadows.set(result.matches, camera, onGround(c)),
+    error: toastError,
+  });
+  ui.hovered = -1;
+  preview = null;
+  shadows.clear();
+  stroke = null;
+  return { context: c, camera, points: [], live };
+}
+
+function query(c, points, camera, partial, signal) {
+  if (c.kind === 'global') return api.queryGlobal({ points, camera, partial, signal });
+  if (c.kind === 'local') return api.queryLocal({ limb: c.limb, points, camera, partial, signal });
+  return api.queryOneStageLimb({ limb: c.limb, points, camera, placement: state.global.placement, partial, signal });
+}
+
+async function endStroke(points) {
+  const s = session;
+  session = null;
+  if (!s) return;
+  let result;
+  try {
+    result = await s.live.finish(points);
+  } catch (e) {
+    toastError(e);
+    syncShadows();
+    return;
+  }
+  if (!result) return;
+  if (!result.matches.length) {
+    toast('No motion matches that stroke. Try a longer, simpler one.');
+    syncShadows();
+    return;
+  }
+  const best = result.matches[0];
+  const entry = { window: best.window, stroke: points, camera: s.camera, matches: result.matches };
+  if (s.context.kind === 'global') state = { ...state, global: { ...entry, placement: best.placement } };
+  else state = { ...state, limbs: { ...state.limbs, [s.context.limb]: entry } };
+  commit(s.context.kind === 'global' ? 'Path stroke' : `${LIMB_NAMES[s.context.limb]} stroke`);
+}
+
+function choose(i) {
+  const c = context();
+  const r = record(c);
+  const match = shadows.matches[i];
+  if (!r || !match || match.window === r.window) return;
+  if (c.kind === 'global') state = { ...state, global: { ...r, window: match.window, placement: match.placement } };
+  else state = { ...state, limbs: { ...state.limbs, [c.limb]: { ...r, window: match.window } } };
+  commit(`Choose ${c.kind === 'global' ? 'path' : LIMB_NAMES[c.limb]} candidate ${i + 1}`);
+}
+
+/** Show the new state at once and record it as an undo step. */
+function commit(label) {
+  state = { ...state, camera_state: cameraState() };
+  syncShadows();
+  refreshMotion();
+  track(design.step(label, state)).then((d) => {
+    // A refused step leaves the server where it was: show that, not our guess.
+    if (!d) applyState(design.design?.state ?? emptyState(state.mode), false);
+  });
+}
+
+function hover(point) {
+  const i = point && !session ? shadows.hit(point) : -1;
+  if (i === ui.hovered) return;
+  ui.hovered = i;
+  refreshUi();
+  const match = shadows.matches[i];
+  const r = record(context());
+  if (!match || match.window === r?.window) {
+    preview = null;
+    showCharacter();
+    return;
+  }
+  motionFor(choiceWith(context(), match)).then((m) => {
+    if (ui.hovered !== i) return;
+    preview = m;
+    showCharacter();
+  }, toastError);
+}
+
+// ---- design state in and out ----
+
+function cameraState() {
+  return {
+    global: ui.globalCam, local: ui.localCam, stage: state.stage, limb: state.limb,
+    target: ui.target, timeline: ui.timeline, interval: ui.interval,
+  };
+}
+
+/** The view changed: `settled` for a switch (saved at once), not for each step of a drag. */
+function viewChanged(settled = false) {
+  design.saveCamera(cameraState(), settled ? 0 : undefined);
+  refreshUi();
+}
+
+/** Show a state from the server; `restoreView` also takes its cameras, stage and limb. */
+function applyState(next, restoreView) {
+  const { stage, limb } = state;
+  state = { ...emptyState(next.mode), ...next, limbs: next.limbs ?? {} };
+  const v = state.camera_state ?? {};
+  if (restoreView) {
+    ui.globalCam = isGlobalCamera(v.global) ? v.global : defaultGlobalCamera();
+    ui.localCam = isLocalCamera(v.local) ? v.local : defaultLocalCamera();
+    ui.target = ['body', ...Object.keys(LIMB_NAMES)].includes(v.target) ? v.target : 'body';
+    ui.timeline = v.timeline === true;
+    ui.interval = Number.isInteger(v.interval) ? v.interval : 10;
+    if (v.stage === 'global' || v.stage === 'local') state.stage = v.stage;
+    if (LIMB_NAMES[v.limb]) state.limb = v.limb;
+  } else {
+    state.stage = stage;
+    state.limb = limb;
+  }
+  if (state.mode === 'one-stage' || !state.global) state.stage = 'global';
+  syncShadows();
+  refreshMotion();
+}
+
+function designChanged(d, why) {
+  rememberDesign(d.id, d.state.mode);
+  if (why === 'open' || why === 'conflict') applyState(d.state, true);
+  else if (why === 'undo' || why === 'redo') {
+    applyState(d.state, false);
+    toast(why === 'undo' ? 'Undone' : 'Redone');
+  }
+  refreshUi();
+}
+
+function newDesign(mode) {
+  design.close();
+  rememberDesign(null, mode);
+  applyState(emptyState(mode), true);
+  reference.clear();
+}
+
+// ---- actions of the panels ----
+
+function setStage(stage) {
+  if (stage === state.stage) return;
+  if (stage === 'local' && state.mode === 'one-stage') {
+    toast('One-stage mode draws every stroke in the global view: choose a limb instead.');
+    return;
+  }
+  if (stage === 'local' && !motion) {
+    toast('Draw where the character should go first; then refine a limb here.');
+    return;
+  }
+  state.stage = stage;
+  syncShadows();
+  showCharacter();
+  viewChanged(true);
+}
+
+function setLimb(limb) {
+  if (state.mode === 'one-stage') {
+    ui.target = limb;
+  } else if (limb === 'body') {
+    setStage('global');
+    return;
+  } else {
+    state.limb = limb;
+    if (state.stage !== 'local') {
+      setStage('local');
+      return;
+    }
+  }
+  syncShadows();
+  showCharacter();
+  viewChanged(true);
+}
+
+async function save() {
+  if (!design.id) {
+    toast('Nothing to save yet: draw where the character should go.');
+    return;
+  }
+  await design.flushCamera();
+  await design.queue;
+  const response = await track(fetch(api.exportUrl(design.id)));
+  if (!response.ok) {
+    let message = `Export failed (${response.status})`;
+    try { message = (await response.json()).detail; } catch { /* keep the status */ }
+    throw new Error(message);
+  }
+  const name = /filename="([^"]+)"/.exec(response.headers.get('Content-Disposition') ?? '')?.[1] ?? 'dualmotion.bvh';
+  const link = document.createElement('a');
+  link.href = URL.createObjectURL(await response.blob());
+  link.download = name;
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(link.href), 10_000);
+  toast(`Saved ${name}; the design stays in your list.`);
+}
+
+async function loadReference(file) {
+  const m = await track(api.uploadReference(file));
+  const start = motion?.com[0] ?? [0, 0, 0];
+  reference.load(m, [start[0] + 1.5, 0, start[2]]);
+  toast(`Reference: ${file.name}`);
+}
+
+const run = (action) => (...args) => Promise.resolve().then(() => action(...args)).catch(toastError);
+
+bindToolbar(document, {
+  undo: run(() => design.undo()),
+  redo: run(() => design.redo()),
+  load: run(() => showLoadDialog($('load-dialog'), design.id)),
+  save: run(save),
+  tool: (tool) => { ui.tool = tool; refreshUi(); },
+  stage: setStage,
+  limb: setLimb,
+  togglePlay: () => player.toggle(),
+});
+
+bindControls(document.querySelector('.controls'), {
+  togglePlay: () => player.toggle(),
+  seek: (f) => player.seek(f),
+  timeline: (on) => { ui.timeline = on; showCharacter(); viewChanged(true); },
+  interval: (k) => { ui.interval = k; showCharacter(); viewChanged(); },
+  radius: (r) => { ui.localCam.distance = r; viewChanged(); },
+});
+
+bindLoadDialog($('load-dialog'), {
+  openDesign: run((id) => design.open(id)),
+  newDesign: run(newDesign),
+  reference: run(loadReference),
+});
+
+$('reference-close').addEventListener('click', () => reference.clear());
+
+new StrokeInput(canvas, {
+  mode: () => ui.tool,
+  strokeMove: (points) => {
+    if (!session) session = startStroke();
+    if (!session) return;
+    session.points = points;
+    session.live.update(points);
+  },
+  strokeEnd: (points) => endStroke(points.slice()),
+  strokeCancel: () => {
+    if (!session) return;
+    session.live.cancel();
+    session = null;
+    syncShadows();
+  },
+  tap: (point) => {
+    const i = shadows.hit(point);
+    if (i >= 0) choose(i);
+  },
+  hover: (point) => hover(point),
+  orbit: (dx, dy) => {
+    if (state.stage === 'local') orbitLocal(ui.localCam, dx, dy);
+    else orbitGlobal(ui.globalCam, dx, dy);
+    viewChanged();
+  },
+  pan: (dx, dy) => {
+    // The local camera is tied to the body; panning there would only lose the character.
+    if (state.stage === 'local') return;
+    panGlobal(ui.globalCam, dx, dy, view.camera.fov, view.size.height);
+    viewChanged();
+  },
+  zoom: (factor) => {
+    if (state.stage === 'local') zoomLocal(ui.localCam, factor);
+    else zoomGlobal(ui.globalCam, factor);
+    viewChanged();
+  },
+});
+
+window.addEventListener('pagehide', () => design.flushCamera());
+
+// ---- drawing every frame ----
+
+function hintText() {
+  if (session) return '';
+  const c = context();
+  if (record(c)) return '';
+  if (c.kind === 'global') return 'Draw where the character should go';
+  if (c.kind === 'local') return `Draw how the ${LIMB_NAMES[c.limb]} should move around the body`;
+  return `Draw the ${LIMB_NAMES[c.limb]}'s path on the moving character`;
+}
+
+function refreshUi() {
+  const c = context();
+  renderToolbar(document, {
+    tool: ui.tool, stage: state.stage, mode: state.mode,
+    target: state.mode === 'one-stage' ? ui.target : state.limb,
+    canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
+    canSave: !!design.id && !!state.global, canLocal: !!motion, overShadow: ui.hovered >= 0,
+  });
+  const hint = $('hint');
+  hint.textContent = hintText();
+  hint.hidden = !hint.textContent;
+  const where = c.kind === 'global' ? 'Global stage' : c.kind === 'local' ? `Local stage · ${LIMB_NAMES[c.limb]}` : `One-stage · ${LIMB_NAMES[c.limb]}`;
+  const saved = !design.id ? 'not saved yet' : ui.saving ? 'saving…' : 'saved';
+  $('status').textContent = `${design.design?.name ?? 'New design'} · ${saved} · ${where}`;
+}
+
+function drawOverlay(camera) {
+  const dpr = view.renderer.getPixelRatio();
+  const { width, height } = view.size;
+  if (overlay.width !== Math.round(width * dpr) || overlay.height !== Math.round(height * dpr)) {
+    overlay.width = Math.round(width * dpr);
+    overlay.height = Math.round(height * dpr);
+  }
+  ctx2d.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx2d.clearRect(0, 0, width, height);
+  const c = context();
+  shadows.layout(camera);
+  shadows.draw(ctx2d, { chosen: session ? null : record(c)?.window, hovered: ui.hovered });
+  const points = session ? smoothPath(session.points) : stroke && pathOnScreen(stroke, camera);
+  if (!points || points.length < 2) return;
+  ctx2d.save();
+  ctx2d.lineCap = 'round';
+  ctx2d.lineJoin = 'round';
+  ctx2d.lineWidth = session ? 3.5 : 2.5;
+  ctx2d.strokeStyle = session ? 'rgba(31, 38, 51, 0.9)' : 'rgba(31, 38, 51, 0.45)';
+  ctx2d.beginPath();
+  ctx2d.moveTo(points[0][0], points[0][1]);
+  for (const [x, y] of points.slice(1)) ctx2d.lineTo(x, y);
+  ctx2d.stroke();
+  ctx2d.restore();
+}
+
+let lastTime = performance.now();
+
+function animate(now) {
+  const dt = Math.min(0.1, (now - lastTime) / 1000);
+  lastTime = now;
+  view.resize();
+  player.tick(dt);
+  const m = preview ?? motion;
+  const f = player.frame;
+  character?.setFrame(f);
+  if (state.stage === 'local' && m) applyLocalCamera(ui.localCam, view.camera, m.com[f], m.heading[f]);
+  else applyGlobalCamera(ui.globalCam, view.camera);
+  limbPath.update(f);
+  reference.update(dt, player.playing);
+  view.render();
+  if (reference.motion) view.renderInset(reference.rect(canvas), reference.camera);
+  drawOverlay(contextCamera(context()));
+  renderControls(document.querySelector('.controls'), {
+    playing: player.playing, frame: f, frames: player.frames, timeline: ui.timeline,
+    interval: ui.interval, radius: ui.localCam.distance, stage: state.stage,
+  });
+  requestAnimationFrame(animate);
+}
+
+// ---- the test hook (read-only) ----
+
+window.dualmotion = Object.freeze({
+  state: () => {
+    const c = context();
+    return structuredClone({
+      mode: state.mode, stage: state.stage, limb: state.limb, target: ui.target, tool: ui.tool,
+      context: c.kind, design: design.id, revision: design.design?.revision ?? null,
+      canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
+      shadows: shadows.count, shadowWindows: shadows.matches.map((m) => m.window),
+      shadowPaths: shadows.screen, hovered: ui.hovered,
+      chosen: { global: state.global?.window ?? null, limbs: Object.fromEntries(Object.entries(state.limbs).map(([l, r]) => [l, r.window])) },
+      placement: state.global?.placement ?? null,
+      frame: player.frame, frames: player.frames, playing: player.playing,
+      timelineGhosts: timeline.count, reference: reference.motion ? reference.motion.frames : 0,
+      pending: pending + design.busy, drawing: !!session, hint: $('hint').hidden ? '' : $('hint').textContent,
+      camera: contextCamera(c), canvas: { width: view.size.width, height: view.size.height },
+    });
+  },
+});
+
+async function start() {
+  const asked = requestedDesign();
+  const mode = asked.mode === 'one-stage' ? 'one-stage' : 'two-stage';
+  applyState(emptyState(mode), true);
+  if (asked.id && !(await design.open(asked.id))) newDesign(mode);
+  if (!asked.id) rememberDesign(null, mode);
+  refreshUi();
+  requestAnimationFrame(animate);
+}
+
+start();

@@ -1,0 +1,35 @@
+// Readable messages over the view: errors stay until dismissed or replaced
+// by a few newer ones, information fades by itself. Nothing fails silently:
+// every caught error of the page ends here.
+//
+//   toast('Saved');
+//   toastError(error);   // an Error (its message) or a string
+
+const MAX_TOASTS = 3;
+const INFO_MS = 2600;
+const ERROR_MS = 9000;
+
+let container = null;
+
+export function initToasts(element) {
+  container = element;
+}
+
+function show(message, kind, ms) {
+  const item = document.createElement('div');
+  item.className = `toast ${kind}`;
+  item.dataset.testid = `toast-${kind}`;
+  item.textContent = message;
+  item.addEventListener('click', () => item.remove());
+  container.append(item);
+  while (container.children.length > MAX_TOASTS) container.firstElementChild.remove();
+  setTimeout(() => item.remove(), ms);
+}
+
+export const toast = (message) => show(message, 'info', INFO_MS);
+
+export function toastError(error) {
+  const message = typeof error === 'string' ? error : error?.message || String(error);
+  console.error(error);
+  show(message, 'error', ERROR_MS);
+}
