@@ -1,0 +1,144 @@
+"""``dualmotion query`` and ``dualmotion trajectory``: retrieval from scripts and the shell.
+
+A stroke file is JSON: ``{"points": [[x, y], ...], "camera": CAMERA}`` with
+CAMERA ``{"view_projection": [16 numbers, column-major], "width", "height"}``
+or ``{"eye", "target", "up", "fov_deg", "width", "height"}``. ``trajectory``
+prints a window's path in such a file's canvas, in the same format, so a
+real trajectory (edited or not) can be queried back.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from dualmotion.database import LIMBS, Database
+from dualmotion.errors import CameraError, DatabaseError, DualMotionError, StrokeError
+from dualmotion.sketch.camera import Camera
+from dualmotion.sketch.index import global_paths, limb_paths
+from dualmotion.sketch.retrieve import SPACES, query_global, query_local
+from dualmotion.sketch.stroke import clean_stroke
+
+STAGES = ("global", "local")
+
+
+def register(subparsers) -> None:
+    query = subparsers.add_parser(
+        "query", help="the windows whose trajectory best matches a stroke",
+        description="Retrieve the k windows whose trajectory best matches a stroke (discrete Fréchet distance, "
+                    "exact top-k). Global: the centre of mass on the ground; local: a limb in the body frame.")
+    _common(query)
+    query.add_argument("--space", choices=SPACES, default="screen",
+                       help="global stage: compare in canvas pixels (the paper) or on the ground in metres, "
+                            "candidates turned to the stroke's direction (default: screen)")
+    query.add_argument("-k", type=int, default=5, help="how many matches (default: 5)")
+    query.add_argument("--partial", action="store_true",
+                       help="match the stroke to the best beginning of each trajectory (a stroke being drawn)")
+    query.add_argument("--stroke", type=Path, required=True, metavar="STROKE.json",
+                       help='{"points": [[x, y], ...], "camera": {...}}')
+    query.set_defaults(run=run_query)
+
+    trajectory = subparsers.add_parser(
+        "trajectory", help="a window's trajectory in a stroke file's canvas pixels",
+        description="Print a window's trajectory in canvas pixels as a stroke file, to make test strokes from "
+                    "real motion. Global: the centre of mass on the ground, starting where the file's first "
+                    "point meets the ground, or at the origin if the file has no points.")
+    _common(trajectory)
+    trajectory.add_argument("--window", required=True, metavar="CLIP@START", help="e.g. 02_01@40")
+    trajectory.add_argument("--stroke-camera", type=Path, required=True, metavar="STROKE.json",
+                            help="a stroke file (or one with only a camera) giving the canvas")
+    trajectory.set_defaults(run=run_trajectory)
+
+
+def _common(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--stage", choices=STAGES, required=True)
+    parser.add_argument("--limb", choices=LIMBS, help="local stage: which limb")
+    parser.add_argument("--db", type=Path, metavar="FILE", help="a .dmdb database (default: the shipped one)")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+
+def run_query(args: argparse.Namespace) -> None:
+    points, camera = load_stroke(args.stroke)
+    if points is None:
+        raise StrokeError(f"{args.stroke}: a query needs \"points\"")
+    db = _database(args)
+    if args.stage == "global":
+        matches = query_global(db, points, camera, space=args.space, k=args.k, partial=args.partial)
+    else:
+        matches = query_local(db, _limb(args), points, camera, k=args.k, partial=args.partial)
+    if args.json:
+        print(json.dumps([m.to_json() for m in matches]))
+        return
+    unit = "m" if args.stage == "global" and args.space == "ground" else "px"
+    print(f"{'rank':>4}  {'window':<16} {'distance':>12}  placement")
+    for rank, m in enumerate(matches, 1):
+        where = "-" if m.placement is None else (
+            "x={:.2f} z={:.2f} yaw={:.1f}°".format(m.placement["translation"][0], m.placement["translation"][2],
+                                                  np.degrees(m.placement["yaw"])))
+        print(f"{rank:>4}  {m.window:<16} {m.distance:>9.3f} {unit:<2}  {where}")
+
+
+def run_trajectory(args: argparse.Namespace) -> None:
+    points, camera = load_stroke(args.stroke_camera)
+    db = _database(args)
+    w = db.window_index(args.window)
+    if args.stage == "global":
+        start = np.zeros(3) if points is None else camera.unproject_to_ground(points[:1])[0]
+        path = global_paths(db).points[w].astype(float)
+        world = np.column_stack([path[:, 0] + start[0], np.zeros(len(path)), path[:, 1] + start[2]])
+    else:
+        world = limb_paths(db, _limb(args)).points[w].astype(float)
+    pixels, in_front = camera.project(world)
+    if not in_front.all():
+        raise CameraError(f"{args.stroke_camera}: window {args.window}'s trajectory passes behind the camera's eye "
+                          f"(frame {int(np.argmin(in_front))})")
+    if args.json:
+        print(json.dumps({"window": args.window, "stage": args.stage, "limb": args.limb,
+                          "points": pixels.tolist(), "camera": camera.to_json()}))
+        return
+    print(f"{'frame':>5} {'x_px':>10} {'y_px':>10}")
+    for frame, (x, y) in enumerate(pixels):
+        print(f"{frame:>5} {x:>10.2f} {y:>10.2f}")
+
+
+def load_stroke(path: Path) -> tuple[np.ndarray | None, Camera]:
+    """``(points (M, 2) or None, camera)`` from a stroke file, or an error naming the file and the problem."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as error:
+        raise StrokeError(f"{path}: cannot read the stroke file ({error.strerror or error})") from None
+    except UnicodeDecodeError:
+        raise StrokeError(f"{path}: not a text file") from None
+    except json.JSONDecodeError as error:
+        raise StrokeError(f"{path}:{error.lineno}: not valid JSON ({error.msg}, column {error.colno})") from None
+    if not isinstance(data, dict):
+        raise StrokeError(f"{path}: a stroke file is a JSON object with \"points\" and \"camera\"")
+    if "camera" not in data:
+        raise CameraError(f"{path}: no \"camera\" in the stroke file")
+    try:
+        camera = Camera.from_json(data["camera"])
+        points = None if "points" not in data else _points(data["points"])
+    except DualMotionError as error:
+        raise type(error)(f"{path}: {error}") from None
+    return points, camera
+
+
+def _points(points) -> np.ndarray:
+    if not isinstance(points, list) or not all(
+            isinstance(p, list) and len(p) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                        for v in p) for p in points):
+        raise StrokeError('"points" must be a list of [x, y] number pairs')
+    return clean_stroke(np.array(points, dtype=float).reshape(-1, 2))
+
+
+def _database(args: argparse.Namespace) -> Database:
+    return Database.open(args.db) if args.db else Database.open_default()
+
+
+def _limb(args: argparse.Namespace) -> str:
+    if args.limb is None:
+        raise DatabaseError(f"--stage local needs --limb ({' | '.join(LIMBS)})")
+    return args.limb
