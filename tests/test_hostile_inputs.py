@@ -161,6 +161,19 @@ def test_a_camera_looking_away_from_everything_is_refused_or_answered(client, st
                         200, 422)
 
 
+@pytest.mark.xfail(strict=True, reason="sketch.query_global places its matches where the stroke starts on the "
+                                       "ground, however far; the API's Placement allows 1e4 m, so the answer fails "
+                                       "its own response model: a 500 (found by fuzzing the API with schemathesis)")
+def test_a_stroke_drawn_ten_kilometres_away_is_refused_not_a_500(client):
+    # The camera panned 10 km along x, looking down at the ground as usual.
+    far = Camera.look_at(eye=[10_005, 6, 7], target=[10_005, 0, 1.5], up=[0, 1, 0], fov_deg=50, width=1280, height=800)
+    camera = {"view_projection": far.elements(), "width": 1280, "height": 800}
+    for space in ("screen", "ground"):
+        response = client.post("/api/query/global",
+                               json={"points": [[640, 400], [700, 380], [760, 350]], "camera": camera, "space": space})
+        assert_readable(response, 422)
+
+
 @pytest.mark.parametrize("window", ["nope@0", "02_01@999999", "02_01@-1", "@", "02_01@0x10", "a" * 200, "02_01@1e3"])
 def test_unknown_windows_are_404_everywhere(client, db, window):
     known = db.window_ids[0]

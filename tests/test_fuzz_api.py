@@ -1,0 +1,52 @@
+"""The HTTP API under fuzzing: schemathesis drives every operation of the server's own OpenAPI schema.
+
+Valid and invalid requests generated from the schema (fixed examples, so CI
+repeats the same run) must never get a 5xx, and every answer must match
+what the schema promises: status, content type and body shape.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import schemathesis
+from hypothesis import HealthCheck, settings
+from schemathesis.checks import not_a_server_error
+from schemathesis.specs.openapi.checks import (
+    content_type_conformance,
+    response_schema_conformance,
+    status_code_conformance,
+)
+from starlette.types import ASGIApp, Receive, Scope, Send
+
+from dualmotion.database import Database
+from dualmotion.server import create_app
+
+CHECKS = [not_a_server_error, response_schema_conformance, status_code_conformance, content_type_conformance]
+FUZZ = settings(max_examples=15, derandomize=True, database=None, deadline=None,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large])
+
+
+def without_lifespan(app: ASGIApp) -> ASGIApp:
+    """``app`` with its lifespan answered here: schemathesis ends it after every test, which closes the design store."""
+    async def serve(scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "lifespan":
+            await app(scope, receive, send)
+            return
+        while (await receive())["type"] != "lifespan.shutdown":
+            await send({"type": "lifespan.startup.complete"})
+        await send({"type": "lifespan.shutdown.complete"})
+    return serve
+
+
+# Schemathesis parametrizes at collection, so the app exists at import; its designs live in a temporary folder.
+DESIGNS = tempfile.TemporaryDirectory(prefix="dualmotion-fuzz-")
+schema = schemathesis.openapi.from_asgi(
+    "/openapi.json", without_lifespan(create_app(Database.open_default(), Path(DESIGNS.name) / "designs.sqlite")))
+
+
+@schema.parametrize()
+@FUZZ
+def test_every_operation_answers_as_its_schema_says(case):
+    case.call_and_validate(checks=CHECKS)
