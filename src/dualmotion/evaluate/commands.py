@@ -3,8 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import time
+from pathlib import Path
 
+from dualmotion.database import Database
 from dualmotion.evaluate.metrics import motion_errors
+from dualmotion.evaluate.references import build_references
+from dualmotion.evaluate.report import results_table, write_study
+from dualmotion.evaluate.simulated_user import NoiseModel
+from dualmotion.evaluate.study import run_study
 from dualmotion.io import read_motion
 
 
@@ -20,6 +27,18 @@ def register(subparsers) -> None:
     evaluate.add_argument("reference", metavar="REFERENCE", help="the motion it should match")
     evaluate.set_defaults(run=run_eval)
 
+    study = subparsers.add_parser(
+        "study", help="simulated user study: two-stage (DualMotion) against the one-stage baseline",
+        description="Simulated casual users draw rough strokes over reference motions (a body from one clip, "
+                    "a hand or the head from another) and design each with both interfaces. Writes report.md, "
+                    "results.csv, trials.csv and mse.png into the output folder.",
+        epilog="example: dualmotion study --users 14 --seed 0 -o study/")
+    study.add_argument("--users", type=_positive, default=14, help="simulated users, one per seed (default 14)")
+    study.add_argument("--seed", type=int, default=0, help="seed of the first user (default 0)")
+    study.add_argument("--db", type=Path, metavar="FILE", help="database file (default: the embedded one)")
+    study.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="folder for the results")
+    study.set_defaults(run=run_study_command)
+
 
 def run_eval(args: argparse.Namespace) -> None:
     errors = motion_errors(read_motion(args.motion), read_motion(args.reference))
@@ -28,3 +47,21 @@ def run_eval(args: argparse.Namespace) -> None:
             ("position", f"{errors.position_m:.4f}", "m", "mean distance between world joint positions")]
     for name, value, unit, meaning in rows:
         print(f"{name:<10} {value:>12} {unit:<6} {meaning}")
+
+
+def run_study_command(args: argparse.Namespace) -> None:
+    started = time.monotonic()
+    db = Database.open(args.db) if args.db else Database.open_default()
+    references = build_references(db)
+    noise = NoiseModel()
+    trials = run_study(db, references, args.users, args.seed, noise)
+    rows = write_study(args.output, db, references, trials, args.users, args.seed, noise)
+    print(results_table(rows))
+    print(f"\nwrote {args.output}/report.md, results.csv, trials.csv, mse.png in {time.monotonic() - started:.0f} s")
+
+
+def _positive(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value

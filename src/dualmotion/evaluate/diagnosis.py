@@ -1,0 +1,107 @@
+"""Why the study came out as it did: measured facts about what each interface retrieved.
+
+- what the one-stage limb stroke matched: how far the one-stage limb
+  windows' bodies travel from the chosen body's path, against two-stage's;
+- how often each interface found the true limb window, or its clip;
+- how far the limb's path in the reference is from its donor window's
+  stored path (the graft hangs the limb from another torso);
+- which references' local stage mostly returned the body's own clip;
+- the clips each interface's limbs came from, per reference.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dualmotion.database import Database
+from dualmotion.evaluate.references import Reference
+from dualmotion.evaluate.study import INTERFACES, Trial
+
+
+def diagnose(db: Database, references: list[Reference], trials: list[Trial], overall: dict) -> str:
+    """The report's "Why" section in Markdown; ``overall`` is the ``all`` row of the summary."""
+    return "\n".join([
+        _findings(db, references, trials, overall),
+        "",
+        "Where each interface's limb came from (clips, with how many users got one of their windows):",
+        "",
+        "| ref | true limb clip | two-stage limb picks | one-stage limb picks |",
+        "|---|---|---|---|",
+        *[f"| {r.name} | {_clip(db, r.limb_window)[0]} | {_picks(db, trials, r.name, 'two-stage')} "
+          f"| {_picks(db, trials, r.name, 'one-stage')} |" for r in references],
+    ])
+
+
+def _findings(db: Database, references: list[Reference], trials: list[Trial], overall: dict) -> str:
+    travel = _travel_gap(db, trials)
+    donor = {r.name: _clip(db, r.limb_window)[0] for r in references}
+    from_donor = {i: np.mean([_clip(db, t.limb_window)[0] == donor[t.reference] for t in trials if t.interface == i])
+                  for i in INTERFACES}
+    if travel["one-stage"] < travel["two-stage"]:
+        matched = ("so the one-stage stroke found windows whose bodies travel like the chosen body rather "
+                   "than limbs that move like the reference's")
+    else:
+        matched = "so there is no sign that the one-stage stroke matched the body's travel instead of the limb"
+    gaps = []
+    for r in references:
+        stored = db.limb_trajectories(r.limb)[db.window_index(r.limb_window)]
+        gaps.append(f"{r.name} {np.mean(np.linalg.norm(stored - r.limb_body, axis=1)):.2f} m")
+    bodies = {r.name: _clip(db, r.design.global_window)[0] for r in references}
+    own = [r.name for r in references
+           if np.mean([_clip(db, t.limb_window)[0] == bodies[r.name]
+                       for t in trials if t.reference == r.name and t.interface == "two-stage"]) > 0.5]
+    own_body = [] if not own else [
+        f"- **On {', '.join(own)} the local stage mostly returned the reference body's own clip.** There the "
+        "limb's path relative to the centre of mass is mostly the body's own movement (a head rides on the "
+        "torso, whose lean the graft keeps), so a faithful local stroke matches the body, not the donor."]
+    return "\n".join([
+        f"- **What a one-stage limb stroke matches.** In the global view a limb's path is mostly the body "
+        f"travelling, at the scale of the whole path. The centre of mass of the one-stage limb windows travelled "
+        f"{travel['one-stage']:.2f} m on average from the chosen body's path (two-stage limb windows: "
+        f"{travel['two-stage']:.2f} m), {matched}. One-stage found the true limb window first in "
+        f"{overall['one-stage_limb_top1']:.0%} of designs (top 5: {overall['one-stage_limb_top5']:.0%}) and a "
+        f"window of the true limb's clip in {from_donor['one-stage']:.0%}.",
+        f"- **Two-stage limb strokes find the true window first in {overall['two-stage_limb_top1']:.0%} of "
+        f"designs (top 5: {overall['two-stage_limb_top5']:.0%}), a window of the true limb's clip in "
+        f"{from_donor['two-stage']:.0%}.** A near miss in time (a neighbouring window of the right clip) "
+        "matches the stroke almost as well, since Fréchet distance ignores timing, yet the frame-by-frame "
+        "metrics count its phase shift in full. And a grafted limb does not move relative to the "
+        "centre of mass as it did in its own clip: the chain is copied in local rotations, but it hangs from the "
+        "new body's torso, whose lean, twist and centre of mass differ. The mean distance between the limb's "
+        "path in the reference and its donor window's stored path is " + ", ".join(gaps) + ", so even a perfect "
+        "stroke of what the user sees points partly elsewhere; a window with a similar movement, not the donor "
+        "itself, is what the local stage can hope to find.",
+        f"- **The body is shared.** The global stroke found the true body window first in "
+        f"{overall['global_top1']:.0%} of designs (top 5: {overall['global_top5']:.0%}); a wrong body adds the "
+        "same error to both interfaces, which cancels in the paired test but dilutes the means, most in the "
+        "position error, which includes where the character goes.",
+        *own_body,
+    ])
+
+
+def _clip(db: Database, window: str) -> tuple[str, str]:
+    """``(clip id, description)`` of a window."""
+    clip = db.clips[int(db.window_clip[db.window_index(window)])]
+    return clip.id, clip.description
+
+
+def _picks(db: Database, trials: list[Trial], reference: str, interface: str, shown: int = 3) -> str:
+    """The clips an interface's limb windows came from, most frequent first: ``14_25 (wave) ×8, ...``."""
+    counts: dict[tuple[str, str], int] = {}
+    for t in trials:
+        if t.reference == reference and t.interface == interface:
+            counts[_clip(db, t.limb_window)] = counts.get(_clip(db, t.limb_window), 0) + 1
+    ranked = sorted(counts.items(), key=lambda item: -item[1])
+    text = ", ".join(f"{clip} ({description}) ×{n}" for (clip, description), n in ranked[:shown])
+    return text + (f", {len(ranked) - shown} more" if len(ranked) > shown else "")
+
+
+def _travel_gap(db: Database, trials: list[Trial]) -> dict[str, float]:
+    """Per interface, the mean distance (m) between the ground paths of each design's limb window and body
+    window, both from the origin with their captured headings, as the one-stage query compares them."""
+    paths = db.global_trajectories()
+    gaps = {i: [] for i in INTERFACES}
+    for t in trials:
+        limb, body = paths[db.window_index(t.limb_window)], paths[db.window_index(t.body_window)]
+        gaps[t.interface].append(np.linalg.norm(limb - body, axis=1).mean())
+    return {i: float(np.mean(g)) for i, g in gaps.items()}

@@ -1,0 +1,166 @@
+"""The study's files: results.csv, trials.csv, report.md and mse.png.
+
+The report says what came out, whichever way: its verdicts are read off
+the numbers, and the diagnostics that explain them
+(:mod:`~dualmotion.evaluate.diagnosis`) are measured, not asserted.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import asdict, fields
+from pathlib import Path
+
+from dualmotion.database import Database
+from dualmotion.evaluate import simulated_user, user_cameras
+from dualmotion.evaluate.chart import write_chart
+from dualmotion.evaluate.diagnosis import diagnose
+from dualmotion.evaluate.references import Reference
+from dualmotion.evaluate.simulated_user import NoiseModel
+from dualmotion.evaluate.study import Trial
+from dualmotion.evaluate.summary import METRICS, summarise
+
+UNITS = {"euler_mse": "deg²", "geodesic_deg": "deg", "position_m": "m"}
+LABELS = {"euler_mse": "Euler MSE", "geodesic_deg": "geodesic angle", "position_m": "joint position error"}
+DIGITS = {"euler_mse": 1, "geodesic_deg": 2, "position_m": 3}
+
+
+def write_study(out_dir: Path, db: Database, references: list[Reference], trials: list[Trial],
+                users: int, seed: int, noise: NoiseModel) -> list[dict]:
+    """Write every output file into ``out_dir`` (created if needed); returns the summary rows."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    rows = summarise(trials, [r.name for r in references])
+    _write_csv(out_dir / "results.csv", rows)
+    _write_csv(out_dir / "trials.csv", [asdict(t) for t in trials], [f.name for f in fields(Trial)])
+    write_chart(rows, out_dir / "mse.png")
+    (out_dir / "report.md").write_text(_report(db, references, trials, rows, users, seed, noise), encoding="utf-8")
+    return rows
+
+
+def results_table(rows: list[dict]) -> str:
+    """The Markdown table of the main results (also the README's)."""
+    head = ("| ref | Euler MSE two-stage | Euler MSE one-stage | t | p | geodesic ° two / one "
+            "| position m two / one | body top-1 / top-5 | limb top-1 / top-5, two-stage | limb, one-stage |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        lines.append(
+            f"| {r['reference']} | {_mean_sd(r, 'euler_mse', 'two-stage')} | {_mean_sd(r, 'euler_mse', 'one-stage')} "
+            f"| {_number(r['euler_mse_t'], 2)} | {_p_value(r['euler_mse_p'])} "
+            f"| {_pair(r, 'geodesic_deg')} | {_pair(r, 'position_m')} "
+            f"| {_recall(r, 'global')} | {_recall(r, 'two-stage_limb')} | {_recall(r, 'one-stage_limb')} |")
+    return "\n".join(lines)
+
+
+def _report(db: Database, references: list[Reference], trials: list[Trial], rows: list[dict],
+            users: int, seed: int, noise: NoiseModel) -> str:
+    overall = rows[-1]
+    per_reference = rows[:-1]
+    better = [r["reference"] for r in per_reference if r["euler_mse_two-stage_mean"] < r["euler_mse_one-stage_mean"]]
+    lines = [
+        "# Simulated user study: two-stage (DualMotion) against one-stage",
+        "",
+        f"{users} simulated users (seeds {seed} to {seed + users - 1}) each designed {len(references)} reference "
+        f"motions with both interfaces, retrieving from `{db.path.name}` ({len(db.clips)} clips, "
+        f"{db.n_windows} windows of {db.window_length} frames at {db.fps:g} fps). Rerun with "
+        f"`dualmotion study --users {users} --seed {seed} -o DIR`.",
+        "",
+        "## Result",
+        "",
+        f"Two-stage designs had a lower mean Euler MSE than one-stage designs on {len(better)} of "
+        f"{len(per_reference)} references ({', '.join(better) or 'none'}).",
+    ]
+    for metric in METRICS:
+        t, p = overall[f"{metric}_t"], overall[f"{metric}_p"]
+        if math.isnan(p):
+            verdict = "a test without spread to go on"
+        else:
+            verdict = "two-stage is significantly better (p < 0.05)" if p < 0.05 else "not significant at the 5% level"
+        lines.append(f"- Pooled over all {len(trials) // 2} paired designs, {LABELS[metric]} "
+                     f"{_mean_sd(overall, metric, 'two-stage')} {UNITS[metric]} (two-stage) against "
+                     f"{_mean_sd(overall, metric, 'one-stage')} (one-stage): one-tailed paired t = {_number(t, 2)}, "
+                     f"p = {_p_value(p)}, {verdict}.")
+    lines += [
+        "",
+        "The paper found t = 2.48, p = 0.01 with 14 people. Here t > 0 means two-stage designs were closer "
+        "to the reference (the test's alternative: one-stage errors are larger).",
+        "",
+        results_table(rows),
+        "",
+        "Mean ± sample SD over users; t and p of the Euler MSE (– where the test is undefined: every user's "
+        "two designs differed by the same amount, or not at all). Recall: the share of users whose query "
+        "ranked the reference's true window first, or among the five shadows. The body comes from the same "
+        "global stroke in both interfaces, so its recall and its share of the error are common to both.",
+        "",
+        "![Euler MSE per reference](mse.png)",
+        "",
+        "## Why",
+        "",
+        diagnose(db, references, trials, overall),
+        "",
+        "## References",
+        "",
+        "| ref | what | body window | limb | limb window |",
+        "|---|---|---|---|---|",
+    ]
+    for r in references:
+        lines.append(f"| {r.name} | {r.recipe.title} | {r.design.global_window} ({r.recipe.body}) | {r.limb} "
+                     f"| {r.limb_window} ({r.recipe.donor}) |")
+    lines += [
+        "",
+        "Chosen by clip description (`dualmotion.evaluate.references`): the body is the window of those clips "
+        "whose centre of mass travels furthest, the limb the window that, grafted on, moves furthest relative "
+        "to the body.",
+        "",
+        "## Simulated users",
+        "",
+        "Each user accepts the best match of each query (what the page applies by itself).",
+        "",
+        _prose(simulated_user.__doc__),
+        "",
+        "Noise parameters: " + ", ".join(f"`{k}` = {v}" for k, v in asdict(noise).items()) + ".",
+        "",
+        _prose(user_cameras.__doc__),
+        "",
+        "The one-stage limb stroke is drawn in the user's global view.",
+        "",
+        "Files: `results.csv` (this table, every figure), `trials.csv` (every design), `mse.png`.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _prose(docstring: str) -> str:
+    """A module docstring as Markdown: its text without the usage example, ``code`` as `code`."""
+    text = docstring.split("\n>>>")[0].strip()
+    return text.replace("``", "`")
+
+
+def _write_csv(path: Path, rows: list[dict], columns: list[str] | None = None) -> None:
+    columns = columns or list(rows[0])
+    with open(path, "w", newline="", encoding="utf-8") as out:
+        writer = csv.DictWriter(out, fieldnames=columns)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def _mean_sd(row: dict, metric: str, interface: str) -> str:
+    d = DIGITS[metric]
+    return f"{row[f'{metric}_{interface}_mean']:.{d}f} ± {_number(row[f'{metric}_{interface}_sd'], d)}"
+
+
+def _pair(row: dict, metric: str) -> str:
+    d = DIGITS[metric]
+    return f"{row[f'{metric}_two-stage_mean']:.{d}f} / {row[f'{metric}_one-stage_mean']:.{d}f}"
+
+
+def _recall(row: dict, stage: str) -> str:
+    return f"{row[f'{stage}_top1']:.0%} / {row[f'{stage}_top5']:.0%}"
+
+
+def _p_value(p: float) -> str:
+    return "< 0.001" if p < 0.001 else _number(p, 3)
+
+
+def _number(value: float, digits: int) -> str:
+    return "–" if math.isnan(value) else f"{value:.{digits}f}"

@@ -1,0 +1,95 @@
+"""A simulated casual user: a rough pen stroke over a trajectory they see on screen.
+
+The user watches the reference motion, sees where a joint goes (its path
+projected into the canvas, in pixels) and draws it once, quickly. The
+noise model, applied in this order to the true on-screen path:
+
+1. **Ends drawn short or long.** The stroke starts and stops up to
+   ``end_error`` × the path's length before or after the path's true ends
+   (uniform, independently per end); beyond an end the pen carries on
+   straight along the path's last direction.
+2. **Uneven point spacing.** The pen reports ``points`` samples (uniform in
+   the range) whose gaps along the path are Gamma(``spacing_shape``)
+   distributed: a pen speeding up and slowing down.
+3. **Low-frequency wobble.** Per axis, two sinusoids over the stroke with
+   0.5 to 2 cycles, random phase, each of amplitude ``wobble`` × the path's
+   size (its bounding-box diagonal): a hand that drifts off the line and
+   back.
+4. **Scale and offset error.** The whole stroke is scaled about its centroid
+   by ``exp(N(0, scale_sd))`` and moved by ``N(0, offset × size)`` per axis:
+   drawn too big or small, a little off where it should be.
+5. **Jitter along the path.** Independent ``N(0, jitter_px)`` pixels per
+   point per axis: tremor.
+
+The size-relative terms use at least ``min_size_px`` as the size, so a
+nearly still joint still gets a stroke as rough as a person can draw.
+
+>>> rng = np.random.default_rng(0)
+>>> stroke = draw_stroke(np.array([[100.0, 400.0], [700.0, 380.0]]), rng)
+>>> 40 <= len(stroke) <= 90
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class NoiseModel:
+    """How rough a casual user's strokes are (see the module docstring for each term)."""
+
+    end_error: float = 0.1  # fraction of the path's length, each end
+    points: tuple[int, int] = (40, 90)  # pen samples, inclusive range
+    spacing_shape: float = 2.0  # Gamma shape of the gaps; 1 is very uneven, large is even
+    wobble: float = 0.03  # fraction of the path's size, per sinusoid
+    scale_sd: float = 0.12  # log-normal standard deviation of the stroke's scale
+    offset: float = 0.05  # fraction of the path's size, per axis
+    jitter_px: float = 1.5  # pixels, per point per axis
+    min_size_px: float = 40.0  # the smallest size the relative terms assume
+
+
+def draw_stroke(path_px: np.ndarray, rng: np.random.Generator, noise: NoiseModel = NoiseModel()) -> np.ndarray:
+    """A rough stroke ``(m, 2)`` in canvas pixels over the true on-screen path ``(n, 2)``.
+
+    Each call is one new drawing: all randomness comes from ``rng``.
+    """
+    path_px = np.asarray(path_px, float)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path_px, axis=0), axis=1))])
+    length = arc[-1]
+    size = max(float(np.linalg.norm(np.ptp(path_px, axis=0))), noise.min_size_px)
+
+    start, stop = rng.uniform(-noise.end_error, noise.end_error, 2) * length + [0.0, length]
+    m = int(rng.integers(noise.points[0], noise.points[1] + 1))
+    gaps = rng.gamma(noise.spacing_shape, 1.0, m - 1)
+    s = start + (stop - start) * np.concatenate([[0.0], np.cumsum(gaps) / gaps.sum()])
+    stroke = _along(path_px, arc, s)
+
+    u = np.linspace(0.0, 1.0, m)[:, None]
+    cycles = rng.uniform(0.5, 2.0, (2, 2))
+    phases = rng.uniform(0.0, 2 * np.pi, (2, 2))
+    for k in range(2):
+        stroke += noise.wobble * size * np.sin(2 * np.pi * cycles[k] * u + phases[k])
+
+    centre = stroke.mean(axis=0)
+    stroke = centre + (stroke - centre) * np.exp(rng.normal(0.0, noise.scale_sd))
+    stroke += rng.normal(0.0, noise.offset * size, 2)
+    return stroke + rng.normal(0.0, noise.jitter_px, stroke.shape)
+
+
+def _along(path: np.ndarray, arc: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Points at arc lengths ``s`` on ``path``, carried on straight past either end."""
+    if arc[-1] == 0.0:
+        return np.repeat(path[:1], len(s), axis=0)
+    # Repeated points (a joint standing still) would make the end directions undefined.
+    keep = np.concatenate([[True], np.diff(arc) > 0])
+    path, arc = path[keep], arc[keep]
+    inside = np.column_stack([np.interp(s, arc, path[:, a]) for a in range(2)])
+    head = (path[1] - path[0]) / (arc[1] - arc[0])
+    tail = (path[-1] - path[-2]) / (arc[-1] - arc[-2])
+    before, after = s < 0.0, s > arc[-1]
+    inside[before] = path[0] + np.outer(s[before], head)
+    inside[after] = path[-1] + np.outer(s[after] - arc[-1], tail)
+    return inside

@@ -1,0 +1,141 @@
+"""The simulated user and a small study run on real CMU clips."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from dualmotion.cli import main
+from dualmotion.database.build import build_database
+from dualmotion.errors import DatabaseError
+from dualmotion.evaluate.references import Recipe, build_references
+from dualmotion.evaluate.report import results_table, write_study
+from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke
+from dualmotion.evaluate.study import run_study
+
+STILL_HAND = NoiseModel(end_error=0.0, points=(50, 50), spacing_shape=1e9, wobble=0.0, scale_sd=0.0,
+                        offset=0.0, jitter_px=0.0)
+PATH = np.array([[100.0, 500.0], [400.0, 500.0], [400.0, 200.0]])  # 600 px long, an L
+
+
+def arc_position(points: np.ndarray) -> np.ndarray:
+    """Where each point of a stroke lies along PATH (arc length), for points on it or its extensions."""
+    return np.where(points[:, 1] >= 500.0, points[:, 0] - 100.0, 300.0 + 500.0 - points[:, 1])
+
+
+def test_a_noiseless_user_draws_the_path_exactly():
+    stroke = draw_stroke(PATH, np.random.default_rng(0), STILL_HAND)
+    assert len(stroke) == 50
+    np.testing.assert_allclose(stroke[[0, -1]], PATH[[0, -1]], atol=1e-9)
+    np.testing.assert_allclose(np.diff(arc_position(stroke)), 600.0 / 49, rtol=1e-3)
+
+
+def test_ends_drawn_short_or_long_stay_on_the_path_and_its_extensions():
+    noise = replace(STILL_HAND, end_error=0.2)
+    for seed in range(20):
+        stroke = draw_stroke(PATH, np.random.default_rng(seed), noise)
+        s = arc_position(stroke)
+        assert -120.0 - 1e-9 <= s[0] <= 120.0 + 1e-9 and 480.0 - 1e-9 <= s[-1] <= 720.0 + 1e-9
+        on_path = (np.isclose(stroke[:, 1], 500.0) & (stroke[:, 0] <= 400.0)) | np.isclose(stroke[:, 0], 400.0)
+        assert on_path.all()
+    starts = [arc_position(draw_stroke(PATH, np.random.default_rng(seed), noise))[0] for seed in range(20)]
+    assert min(starts) < 0.0 < max(starts)  # both drawn long (before the start) and short
+
+
+def test_uneven_spacing_varies_the_gaps_but_keeps_order():
+    stroke = draw_stroke(PATH, np.random.default_rng(1), replace(STILL_HAND, spacing_shape=1.0))
+    gaps = np.diff(arc_position(stroke))
+    assert (gaps > 0).all() and gaps.max() > 3 * gaps.min()
+
+
+def test_each_noise_term_moves_the_stroke_by_about_its_size():
+    rng = np.random.default_rng(2)
+    for term, value, typical in (("jitter_px", 3.0, 3.0), ("wobble", 0.03, 0.03 * 670), ("offset", 0.05, 0.05 * 670)):
+        clean = draw_stroke(PATH, np.random.default_rng(5), STILL_HAND)
+        noisy = draw_stroke(PATH, np.random.default_rng(5), replace(STILL_HAND, **{term: value}))
+        error = np.abs(noisy - clean).mean()
+        assert 0.2 * typical < error < 3 * typical, term
+    scaled = draw_stroke(PATH, rng, replace(STILL_HAND, scale_sd=0.5))
+    assert not np.isclose(np.ptp(scaled[:, 0]), 300.0)
+
+
+def test_one_user_per_seed():
+    a, b, c = (draw_stroke(PATH, np.random.default_rng(s)) for s in (7, 7, 8))
+    np.testing.assert_array_equal(a, b)
+    assert a.shape != c.shape or not np.allclose(a, c)
+
+
+def test_a_still_joint_gets_a_small_rough_stroke():
+    stroke = draw_stroke(np.array([[640.0, 400.0]] * 5), np.random.default_rng(3))
+    assert np.isfinite(stroke).all() and np.ptp(stroke, axis=0).max() < 40
+
+
+RECIPES = (Recipe("walk + drinking left hand", "walk", "left_hand", "drink soda"),
+           Recipe("veering walk + punching right hand", "walk, veer left", "right_hand", "punch/strike"))
+
+
+@pytest.fixture(scope="module")
+def db(mocap, tmp_path_factory):
+    amc = mocap / "cmu-asfamc"
+    files = [amc / f"{clip}.amc.gz" for clip in ("16_15", "16_11", "14_37", "02_05")]
+    return build_database(files, tmp_path_factory.mktemp("db") / "study.dmdb",
+                          descriptions=mocap / "cmu-clip-descriptions.tsv").database
+
+
+def test_references_come_from_the_described_clips(db):
+    references = build_references(db, RECIPES)
+    assert [r.name for r in references] == ["R1", "R2"]
+    assert references[0].design.global_window.startswith("16_15@")
+    assert references[0].limb_window.startswith("14_37@")
+    assert references[1].design.global_window.startswith("16_11@")
+    assert references[1].limb_window.startswith("02_05@")
+    for r in references:
+        assert r.motion.n_frames == db.window_length == len(r.com) == len(r.limb_body)
+        # The body window starts on the origin; the grafted limb shifts the centre of mass a little.
+        np.testing.assert_allclose(r.com[0, [0, 2]], 0.0, atol=0.05)
+    with pytest.raises(DatabaseError, match="'boxing'"):
+        build_references(db, (Recipe("walk + boxing", "walk", "left_hand", "boxing"),))
+
+
+def test_a_small_study_writes_every_output_with_sane_numbers(db, tmp_path):
+    references = build_references(db, RECIPES)
+    trials = run_study(db, references, users=2, seed=0, progress=False)
+    assert len(trials) == 2 * 2 * 2
+    rows = write_study(tmp_path, db, references, trials, users=2, seed=0, noise=NoiseModel())
+    assert {p.name for p in tmp_path.iterdir()} == {"report.md", "results.csv", "trials.csv", "mse.png"}
+
+    written = list(csv.DictReader(open(tmp_path / "results.csv", encoding="utf-8")))
+    assert [r["reference"] for r in written] == ["R1", "R2", "all"]
+    for row in written:
+        assert row["users"] == "2"
+        for metric in ("euler_mse", "geodesic_deg", "position_m"):
+            for interface in ("two-stage", "one-stage"):
+                assert 0.0 <= float(row[f"{metric}_{interface}_mean"]) < {"euler_mse": 1e5, "geodesic_deg": 180,
+                                                                          "position_m": 10}[metric]
+            p = float(row[f"{metric}_p"])
+            assert np.isnan(p) or 0.0 <= p <= 1.0
+        for stage in ("global", "two-stage_limb", "one-stage_limb"):
+            assert 0.0 <= float(row[f"{stage}_top1"]) <= float(row[f"{stage}_top5"]) <= 1.0
+    # With four windows of bodies to choose from, the global stroke finds the true body.
+    assert float(written[-1]["global_top5"]) == 1.0
+    assert len(list(csv.DictReader(open(tmp_path / "trials.csv", encoding="utf-8")))) == 8
+
+    report = (tmp_path / "report.md").read_text(encoding="utf-8")
+    assert "one-tailed paired t" in report and "| R1 |" in report and "![Euler MSE per reference](mse.png)" in report
+    assert results_table(rows) in report
+    assert (tmp_path / "mse.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_study_command_needs_the_default_recipes_clips(db, tmp_path, capsys):
+    assert main(["study", "--db", str(db.path), "--users", "1", "-o", str(tmp_path)]) == 1
+    assert "boxing" in capsys.readouterr().err
+
+
+def test_study_command_on_the_default_database(tmp_path, capsys):
+    assert main(["study", "--users", "1", "-o", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert out.count("\n| R") == 6 and "| all |" in out
+    assert (tmp_path / "report.md").is_file() and (tmp_path / "mse.png").is_file()
