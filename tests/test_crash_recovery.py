@@ -1,0 +1,181 @@
+"""Nothing lost: the real server, killed with SIGKILL mid-burst, comes back with every acknowledged edit.
+
+And a designs file that is corrupt or unreadable at start-up is reported and
+kept aside under a new name, byte for byte, never overwritten.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import select
+import signal
+import sqlite3
+import subprocess
+import sys
+import threading
+from contextlib import closing, contextmanager
+from pathlib import Path
+
+import httpx
+import pytest
+
+from dualmotion.database import Database
+from dualmotion.server.designs import DesignStore
+
+DUALMOTION = Path(sys.executable).with_name("dualmotion")
+START_SECONDS = 120
+CAMERA = {"view_projection": [1.0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], "width": 1280, "height": 800}
+ACKS_BEFORE_KILL = 60
+
+
+@contextmanager
+def server(designs: Path):
+    """A running ``dualmotion serve --port 0 --designs designs``: (process, base URL). Killed on exit."""
+    process = subprocess.Popen([str(DUALMOTION), "serve", "--port", "0", "--designs", str(designs)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        ready, _, _ = select.select([process.stdout], [], [], START_SECONDS)
+        line = process.stdout.readline() if ready else ""
+        if not line.startswith("DualMotion running at "):
+            process.kill()
+            pytest.fail(f"serve did not start: {line!r} {process.communicate(timeout=30)[1]}")
+        yield process, line.split()[-1].rstrip("/")
+    finally:
+        if process.poll() is None:
+            process.kill()
+        if not process.stdout.closed:
+            process.communicate(timeout=30)
+
+
+def stop(process: subprocess.Popen) -> str:
+    """Stop the server as Ctrl-C would; what it printed on stderr."""
+    process.send_signal(signal.SIGINT)
+    return process.communicate(timeout=30)[1]
+
+
+@pytest.fixture(scope="module")
+def window() -> str:
+    return Database.open_default().window_ids[0]
+
+
+def step_state(window: str, n: int) -> dict:
+    """The n-th edit's state: its number is in the stroke and the placement, so each edit is recognisable."""
+    return {"stage": "global", "global": {"window": window, "placement": {"translation": [n / 100, 0, 0], "yaw": 0},
+                                          "stroke": [[n, n], [n + 1, n]], "camera": CAMERA}}
+
+
+def test_sigkill_in_a_burst_of_edits_loses_no_acknowledged_edit(tmp_path, window):
+    designs = tmp_path / "designs.sqlite"
+    acked: list[tuple[str, int, int]] = []  # (kind, revision after it, edit number), in order
+    sent: list[tuple[str, int]] = []
+    refused: list[str] = []
+    enough = threading.Event()
+    with server(designs) as (process, url):
+        design = httpx.post(f"{url}/api/designs", json={"name": "burst"}, timeout=30).json()
+
+        def burst() -> None:
+            # One client editing as fast as it can: steps, and camera moves between them.
+            revision = design["revision"]
+            with httpx.Client(base_url=url, timeout=30) as client:
+                for n in range(1, 100_000):
+                    kind = "camera" if n % 3 == 0 else "step"
+                    sent.append((kind, n))
+                    try:
+                        if kind == "step":
+                            response = client.post(f"/api/designs/{design['id']}/steps", json={
+                                "base_revision": revision, "label": f"edit {n}", "state": step_state(window, n)})
+                        else:
+                            response = client.put(f"/api/designs/{design['id']}/camera", json={
+                                "base_revision": revision, "camera_state": {"edit": n}})
+                    except httpx.TransportError:
+                        return  # the server is gone
+                    if response.status_code != 200:
+                        refused.append(response.text)
+                        return
+                    revision = response.json()["revision"]
+                    acked.append((kind, revision, n))
+                    if len(acked) >= ACKS_BEFORE_KILL:
+                        enough.set()
+
+        client = threading.Thread(target=burst)
+        client.start()
+        assert enough.wait(120), "the burst did not get going"
+        process.send_signal(signal.SIGKILL)
+        client.join(60)
+        assert process.wait(30) == -signal.SIGKILL
+    assert refused == []
+    assert len(sent) > len(acked) >= ACKS_BEFORE_KILL  # killed with an edit in flight
+
+    with server(designs) as (_, url):
+        got = httpx.get(f"{url}/api/designs/{design['id']}", timeout=30).json()
+        _, last_revision, last_edit = acked[-1]
+        # The edit in flight may have committed without its answer arriving; nothing later can exist.
+        assert got["revision"] in (last_revision, last_revision + 1)
+        in_flight = got["revision"] == last_revision + 1
+        steps = [n for kind, _, n in acked if kind == "step"]
+        cameras = [n for kind, _, n in acked if kind == "camera"]
+        flight_kind, flight_edit = sent[-1]
+        if in_flight and flight_kind == "step":
+            steps.append(flight_edit)
+        if in_flight and flight_kind == "camera":
+            cameras.append(flight_edit)
+        assert got["state"]["camera_state"] == ({"edit": cameras[-1]} if cameras else {})
+        # Walk the undo history back: every acknowledged step is there, in order.
+        for n in reversed(steps):
+            assert got["state"]["global"]["stroke"] == [[n, n], [n + 1, n]], n
+            got = httpx.post(f"{url}/api/designs/{design['id']}/undo", timeout=30).json()
+        assert got["state"]["global"] is None and not got["can_undo"]
+    assert not list(tmp_path.glob("*.corrupt-*"))
+    with closing(sqlite3.connect(designs)) as check:
+        assert check.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+
+
+def corrupt_middle_page(path: Path) -> None:
+    """Overwrite one page in the middle of an SQLite file with noise."""
+    data = bytearray(path.read_bytes())
+    page = int.from_bytes(data[16:18], "big") or 65536
+    middle = (len(data) // page // 2) * page
+    data[middle: middle + page] = os.urandom(page)
+    path.write_bytes(bytes(data))
+
+
+def truncate_half(path: Path) -> None:
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+
+
+@pytest.mark.parametrize("damage", [corrupt_middle_page, truncate_half])
+def test_a_damaged_designs_file_is_reported_and_kept_aside_byte_for_byte(tmp_path, window, damage):
+    designs = tmp_path / "designs.sqlite"
+    store = DesignStore.open(designs)
+    for n in range(40):  # enough pages for a page in the middle to hold designs
+        design = store.create(f"design {n} " + "x" * 150, json.dumps({"global": None}))
+        store.add_step(design["id"], 0, "stroke", json.dumps(step_state(window, n)))
+    store.close()  # the last connection folds the log into the file: the damage hits the designs themselves
+    damage(designs)
+    damaged = designs.read_bytes()
+    with server(designs) as (process, url):
+        assert httpx.get(f"{url}/api/designs", timeout=30).json() == []
+        assert httpx.post(f"{url}/api/designs", json={"name": "fresh"}, timeout=30).status_code == 201
+        stderr = stop(process)
+    (aside,) = [p for p in tmp_path.glob("designs.sqlite.corrupt-*") if not p.name.endswith(("-wal", "-shm"))]
+    assert aside.read_bytes() == damaged
+    assert str(designs) in stderr and str(aside) in stderr, stderr
+    # The fresh store is the one used from now on; the kept file is not touched again.
+    store = DesignStore.open(designs)
+    assert [d["name"] for d in store.list()] == ["fresh"]
+    store.close()
+    assert aside.read_bytes() == damaged
+
+
+def test_a_directory_where_the_designs_file_should_be_is_kept_aside(tmp_path):
+    designs = tmp_path / "designs.sqlite"
+    designs.mkdir()
+    (designs / "keep.txt").write_text("someone's files")
+    with server(designs) as (process, url):
+        assert httpx.post(f"{url}/api/designs", json={}, timeout=30).status_code == 201
+        stderr = stop(process)
+    (aside,) = tmp_path.glob("designs.sqlite.corrupt-*")
+    assert (aside / "keep.txt").read_text() == "someone's files"
+    assert "kept as" in stderr and designs.is_file()
