@@ -13,11 +13,10 @@ from dualmotion.database.build import build_database
 from dualmotion.errors import DatabaseError
 from dualmotion.evaluate.references import Recipe, build_references
 from dualmotion.evaluate.report import results_table, write_study
-from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke
+from dualmotion.evaluate.simulated_user import NOISELESS, NoiseModel, draw_stroke
 from dualmotion.evaluate.study import run_study
 
-STILL_HAND = NoiseModel(end_error=0.0, points=(50, 50), spacing_shape=1e9, wobble=0.0, scale_sd=0.0,
-                        offset=0.0, jitter_px=0.0)
+STILL_HAND = replace(NOISELESS, points=(50, 50))
 PATH = np.array([[100.0, 500.0], [400.0, 500.0], [400.0, 200.0]])  # 600 px long, an L
 
 
@@ -30,7 +29,7 @@ def test_a_noiseless_user_draws_the_path_exactly():
     stroke = draw_stroke(PATH, np.random.default_rng(0), STILL_HAND)
     assert len(stroke) == 50
     np.testing.assert_allclose(stroke[[0, -1]], PATH[[0, -1]], atol=1e-9)
-    np.testing.assert_allclose(np.diff(arc_position(stroke)), 600.0 / 49, rtol=1e-3)
+    np.testing.assert_allclose(np.diff(arc_position(stroke)), 600.0 / 49)
 
 
 def test_ends_drawn_short_or_long_stay_on_the_path_and_its_extensions():
@@ -103,12 +102,15 @@ def test_references_come_from_the_described_clips(db):
 def test_a_small_study_writes_every_output_with_sane_numbers(db, tmp_path):
     references = build_references(db, RECIPES)
     trials = run_study(db, references, users=2, seed=0, progress=False)
-    assert len(trials) == 2 * 2 * 2
-    rows = write_study(tmp_path, db, references, trials, users=2, seed=0, noise=NoiseModel())
+    control = run_study(db, references, users=2, seed=0, noise=NOISELESS, progress=False)
+    assert len(trials) == len(control) == 2 * 2 * 2
+    rows = write_study(tmp_path, db, references, trials, control, users=2, seed=0, noise=NoiseModel())
     assert {p.name for p in tmp_path.iterdir()} == {"report.md", "results.csv", "trials.csv", "mse.png"}
 
     written = list(csv.DictReader(open(tmp_path / "results.csv", encoding="utf-8")))
-    assert [r["reference"] for r in written] == ["R1", "R2", "all"]
+    assert [(r["strokes"], r["reference"]) for r in written] == [
+        ("noisy", "R1"), ("noisy", "R2"), ("noisy", "all"), ("noise-free", "R1"), ("noise-free", "R2"),
+        ("noise-free", "all")]
     for row in written:
         assert row["users"] == "2"
         for metric in ("euler_mse", "geodesic_deg", "position_m"):
@@ -119,12 +121,12 @@ def test_a_small_study_writes_every_output_with_sane_numbers(db, tmp_path):
             assert np.isnan(p) or 0.0 <= p <= 1.0
         for stage in ("global", "two-stage_limb", "one-stage_limb"):
             assert 0.0 <= float(row[f"{stage}_top1"]) <= float(row[f"{stage}_top5"]) <= 1.0
-    # With four windows of bodies to choose from, the global stroke finds the true body.
-    assert float(written[-1]["global_top5"]) == 1.0
-    assert len(list(csv.DictReader(open(tmp_path / "trials.csv", encoding="utf-8")))) == 8
+    # Strokes that follow the true paths find the true body among this database's few walks.
+    assert float(written[-1]["global_top1"]) == 1.0
+    assert len(list(csv.DictReader(open(tmp_path / "trials.csv", encoding="utf-8")))) == 16
 
     report = (tmp_path / "report.md").read_text(encoding="utf-8")
-    assert "one-tailed paired t" in report and "| R1 |" in report and "![Euler MSE per reference](mse.png)" in report
+    assert "one-tailed paired t" in report and "### Control" in report and "![Euler MSE per reference](mse.png)" in report
     assert results_table(rows) in report
     assert (tmp_path / "mse.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

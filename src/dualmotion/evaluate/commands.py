@@ -8,10 +8,6 @@ from pathlib import Path
 
 from dualmotion.database import Database
 from dualmotion.evaluate.metrics import motion_errors
-from dualmotion.evaluate.references import build_references
-from dualmotion.evaluate.report import results_table, write_study
-from dualmotion.evaluate.simulated_user import NoiseModel
-from dualmotion.evaluate.study import run_study
 from dualmotion.io import read_motion
 
 
@@ -30,8 +26,9 @@ def register(subparsers) -> None:
     study = subparsers.add_parser(
         "study", help="simulated user study: two-stage (DualMotion) against the one-stage baseline",
         description="Simulated casual users draw rough strokes over reference motions (a body from one clip, "
-                    "a hand or the head from another) and design each with both interfaces. Writes report.md, "
-                    "results.csv, trials.csv and mse.png into the output folder.",
+                    "a hand or the head from another) and design each with both interfaces, then again with "
+                    "noise-free strokes as a control. Writes report.md, results.csv, trials.csv and mse.png into "
+                    "the output folder.",
         epilog="example: dualmotion study --users 14 --seed 0 -o study/")
     study.add_argument("--users", type=_positive, default=14, help="simulated users, one per seed (default 14)")
     study.add_argument("--seed", type=int, default=0, help="seed of the first user (default 0)")
@@ -50,12 +47,20 @@ def run_eval(args: argparse.Namespace) -> None:
 
 
 def run_study_command(args: argparse.Namespace) -> None:
+    # Imported here, not above: matplotlib and the retrieval kernels take seconds
+    # to load, and every other command's start-up would pay for them.
+    from dualmotion.evaluate.references import build_references
+    from dualmotion.evaluate.report import results_table, write_study
+    from dualmotion.evaluate.simulated_user import NOISELESS, NoiseModel
+    from dualmotion.evaluate.study import run_study
+
     started = time.monotonic()
     db = Database.open(args.db) if args.db else Database.open_default()
     references = build_references(db)
     noise = NoiseModel()
     trials = run_study(db, references, args.users, args.seed, noise)
-    rows = write_study(args.output, db, references, trials, args.users, args.seed, noise)
+    control = run_study(db, references, args.users, args.seed, NOISELESS)
+    rows = write_study(args.output, db, references, trials, control, args.users, args.seed, noise)
     print(results_table(rows))
     print(f"\nwrote {args.output}/report.md, results.csv, trials.csv, mse.png in {time.monotonic() - started:.0f} s")
 

@@ -4,10 +4,11 @@ Each recipe names its clips by their CMU descriptions (as
 ``cmu-clip-descriptions.tsv`` words them), so the references follow the
 database they are drawn from rather than fixed window ids. Within the clips
 a description matches, the body is the window whose centre of mass travels
-furthest over the ground (a clear path to draw) and the limb is the window
-that, grafted onto that body, moves the limb furthest relative to the body
-(a movement worth drawing, as the user will see it); ties go to the
-earlier window.
+furthest over the ground (a clear path to draw); the limb is, among the
+``SHORTLIST`` windows whose limb travels furthest relative to the body in
+their own clip, the one that, grafted onto that body, moves the limb
+furthest relative to the body (a movement worth drawing, as the user will
+see it). Ties go to the earlier window.
 
 >>> refs = build_references(Database.open_default())       # doctest: +SKIP
 >>> refs[0].title, refs[0].design.global_window           # doctest: +SKIP
@@ -27,6 +28,9 @@ from dualmotion.motion.body_frame import heading, to_body_frame
 from dualmotion.motion.kinematics import forward_kinematics
 from dualmotion.motion.mass import centre_of_mass
 from dualmotion.motion.motion import Motion
+
+
+SHORTLIST = 30
 
 
 @dataclass(frozen=True)
@@ -80,7 +84,11 @@ def build_references(db: Database, recipes: tuple[Recipe, ...] = RECIPES) -> lis
     for i, recipe in enumerate(recipes):
         bodies = _described(db, recipe.body)
         body = int(bodies[np.argmax(_path_lengths(global_paths[bodies]))])
-        candidates = [_reference(db, f"R{i + 1}", recipe, body, w) for w in _described(db, recipe.donor)]
+        donors = _described(db, recipe.donor)
+        # Grafting needs forward kinematics per window: try only the most promising.
+        lengths = _path_lengths(db.limb_trajectories(recipe.limb)[donors])
+        shortlist = donors[np.sort(np.argsort(-lengths, kind="stable")[:SHORTLIST])]
+        candidates = [_reference(db, f"R{i + 1}", recipe, body, w) for w in shortlist]
         references.append(max(candidates, key=lambda r: _path_lengths(r.limb_body[None])[0]))
     return references
 

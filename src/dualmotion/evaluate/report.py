@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import asdict, fields
+from dataclasses import asdict
 from pathlib import Path
 
 from dualmotion.database import Database
@@ -27,14 +27,22 @@ DIGITS = {"euler_mse": 1, "geodesic_deg": 2, "position_m": 3}
 
 
 def write_study(out_dir: Path, db: Database, references: list[Reference], trials: list[Trial],
-                users: int, seed: int, noise: NoiseModel) -> list[dict]:
-    """Write every output file into ``out_dir`` (created if needed); returns the summary rows."""
+                control: list[Trial], users: int, seed: int, noise: NoiseModel) -> list[dict]:
+    """Write every output file into ``out_dir`` (created if needed); returns the summary rows of ``trials``.
+
+    ``control`` are the same users' trials with noise-free strokes
+    (:data:`~dualmotion.evaluate.simulated_user.NOISELESS`); the CSV files
+    hold both, told apart by their ``strokes`` column.
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
-    rows = summarise(trials, [r.name for r in references])
-    _write_csv(out_dir / "results.csv", rows)
-    _write_csv(out_dir / "trials.csv", [asdict(t) for t in trials], [f.name for f in fields(Trial)])
+    names = [r.name for r in references]
+    rows, control_rows = summarise(trials, names), summarise(control, names)
+    _write_csv(out_dir / "results.csv", _labelled(rows, "noisy") + _labelled(control_rows, "noise-free"))
+    _write_csv(out_dir / "trials.csv", _labelled([asdict(t) for t in trials], "noisy")
+               + _labelled([asdict(t) for t in control], "noise-free"))
     write_chart(rows, out_dir / "mse.png")
-    (out_dir / "report.md").write_text(_report(db, references, trials, rows, users, seed, noise), encoding="utf-8")
+    report = _report(db, references, trials, rows, control_rows, users, seed, noise)
+    (out_dir / "report.md").write_text(report, encoding="utf-8")
     return rows
 
 
@@ -53,10 +61,11 @@ def results_table(rows: list[dict]) -> str:
 
 
 def _report(db: Database, references: list[Reference], trials: list[Trial], rows: list[dict],
-            users: int, seed: int, noise: NoiseModel) -> str:
+            control_rows: list[dict], users: int, seed: int, noise: NoiseModel) -> str:
     overall = rows[-1]
     per_reference = rows[:-1]
     better = [r["reference"] for r in per_reference if r["euler_mse_two-stage_mean"] < r["euler_mse_one-stage_mean"]]
+    significant = [r["reference"] for r in per_reference if r["euler_mse_p"] < 0.05]
     lines = [
         "# Simulated user study: two-stage (DualMotion) against one-stage",
         "",
@@ -68,7 +77,9 @@ def _report(db: Database, references: list[Reference], trials: list[Trial], rows
         "## Result",
         "",
         f"Two-stage designs had a lower mean Euler MSE than one-stage designs on {len(better)} of "
-        f"{len(per_reference)} references ({', '.join(better) or 'none'}).",
+        f"{len(per_reference)} references ({', '.join(better) or 'none'}), significantly so (one-tailed "
+        f"p < 0.05) on {', '.join(significant) or 'none'}.",
+        "",
     ]
     for metric in METRICS:
         t, p = overall[f"{metric}_t"], overall[f"{metric}_p"]
@@ -79,7 +90,7 @@ def _report(db: Database, references: list[Reference], trials: list[Trial], rows
         lines.append(f"- Pooled over all {len(trials) // 2} paired designs, {LABELS[metric]} "
                      f"{_mean_sd(overall, metric, 'two-stage')} {UNITS[metric]} (two-stage) against "
                      f"{_mean_sd(overall, metric, 'one-stage')} (one-stage): one-tailed paired t = {_number(t, 2)}, "
-                     f"p = {_p_value(p)}, {verdict}.")
+                     f"p {_p_value(p) if p < 0.001 else '= ' + _p_value(p)}, {verdict}.")
     lines += [
         "",
         "The paper found t = 2.48, p = 0.01 with 14 people. Here t > 0 means two-stage designs were closer "
@@ -97,6 +108,12 @@ def _report(db: Database, references: list[Reference], trials: list[Trial], rows
         "## Why",
         "",
         diagnose(db, references, trials, overall),
+        "",
+        "### Control: the same users drawing without noise",
+        "",
+        _control(control_rows),
+        "",
+        results_table(control_rows),
         "",
         "## References",
         "",
@@ -124,10 +141,27 @@ def _report(db: Database, references: list[Reference], trials: list[Trial], rows
         "",
         "The one-stage limb stroke is drawn in the user's global view.",
         "",
-        "Files: `results.csv` (this table, every figure), `trials.csv` (every design), `mse.png`.",
+        "Files: `results.csv` (both tables, every figure), `trials.csv` (every design), `mse.png`; their "
+        "`strokes` column tells the noisy run from the noise-free control.",
         "",
     ]
     return "\n".join(lines)
+
+
+def _control(rows: list[dict]) -> str:
+    """What the noise-free run says about the limits of retrieval itself."""
+    overall = rows[-1]
+    worse = [r["reference"] for r in rows[:-1] if r["euler_mse_two-stage_mean"] >= r["euler_mse_one-stage_mean"]]
+    return (f"With strokes that follow the true paths exactly (same cameras), the global stroke found the true body "
+            f"first in {overall['global_top1']:.0%} of designs, two-stage found the true limb window first in "
+            f"{overall['two-stage_limb_top1']:.0%} (top 5: {overall['two-stage_limb_top5']:.0%}) and one-stage in "
+            f"{overall['one-stage_limb_top1']:.0%} (top 5: {overall['one-stage_limb_top5']:.0%}). Two-stage was no "
+            f"better than one-stage on {', '.join(worse) or 'no reference'} even so: what stays wrong there is not "
+            "the users' drawing but what a limb's path can tell apart.")
+
+
+def _labelled(rows: list[dict], strokes: str) -> list[dict]:
+    return [{"strokes": strokes, **row} for row in rows]
 
 
 def _prose(docstring: str) -> str:
@@ -136,10 +170,9 @@ def _prose(docstring: str) -> str:
     return text.replace("``", "`")
 
 
-def _write_csv(path: Path, rows: list[dict], columns: list[str] | None = None) -> None:
-    columns = columns or list(rows[0])
+def _write_csv(path: Path, rows: list[dict]) -> None:
     with open(path, "w", newline="", encoding="utf-8") as out:
-        writer = csv.DictWriter(out, fieldnames=columns)
+        writer = csv.DictWriter(out, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
 

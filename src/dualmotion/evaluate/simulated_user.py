@@ -10,7 +10,7 @@ noise model, applied in this order to the true on-screen path:
    straight along the path's last direction.
 2. **Uneven point spacing.** The pen reports ``points`` samples (uniform in
    the range) whose gaps along the path are Gamma(``spacing_shape``)
-   distributed: a pen speeding up and slowing down.
+   distributed: a pen speeding up and slowing down (``inf``: even gaps).
 3. **Low-frequency wobble.** Per axis, two sinusoids over the stroke with
    0.5 to 2 cycles, random phase, each of amplitude ``wobble`` × the path's
    size (its bounding-box diagonal): a hand that drifts off the line and
@@ -32,6 +32,7 @@ True
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,12 +44,16 @@ class NoiseModel:
 
     end_error: float = 0.1  # fraction of the path's length, each end
     points: tuple[int, int] = (40, 90)  # pen samples, inclusive range
-    spacing_shape: float = 2.0  # Gamma shape of the gaps; 1 is very uneven, large is even
+    spacing_shape: float = 2.0  # Gamma shape of the gaps; 1 is very uneven, inf is even
     wobble: float = 0.03  # fraction of the path's size, per sinusoid
     scale_sd: float = 0.12  # log-normal standard deviation of the stroke's scale
     offset: float = 0.05  # fraction of the path's size, per axis
     jitter_px: float = 1.5  # pixels, per point per axis
     min_size_px: float = 40.0  # the smallest size the relative terms assume
+
+
+# A user whose strokes follow the on-screen path exactly: the study's control.
+NOISELESS = NoiseModel(end_error=0.0, spacing_shape=math.inf, wobble=0.0, scale_sd=0.0, offset=0.0, jitter_px=0.0)
 
 
 def draw_stroke(path_px: np.ndarray, rng: np.random.Generator, noise: NoiseModel = NoiseModel()) -> np.ndarray:
@@ -63,7 +68,7 @@ def draw_stroke(path_px: np.ndarray, rng: np.random.Generator, noise: NoiseModel
 
     start, stop = rng.uniform(-noise.end_error, noise.end_error, 2) * length + [0.0, length]
     m = int(rng.integers(noise.points[0], noise.points[1] + 1))
-    gaps = rng.gamma(noise.spacing_shape, 1.0, m - 1)
+    gaps = np.ones(m - 1) if math.isinf(noise.spacing_shape) else rng.gamma(noise.spacing_shape, 1.0, m - 1)
     s = start + (stop - start) * np.concatenate([[0.0], np.cumsum(gaps) / gaps.sum()])
     stroke = _along(path_px, arc, s)
 

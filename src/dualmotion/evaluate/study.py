@@ -28,6 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from dualmotion.compose import Design, compose
@@ -63,7 +64,8 @@ def run_study(db: Database, references: list[Reference], users: int = 14, seed: 
     """Every user's trials on every reference, both interfaces; user ``u`` draws with seed ``seed + u``."""
     trials = []
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
-    with Progress(*columns, disable=not progress) as bar:
+    # The bar goes to stderr so that stdout keeps only the results.
+    with Progress(*columns, console=Console(stderr=True), disable=not progress) as bar:
         task = bar.add_task("simulated users", total=users * len(references))
         for u in range(users):
             for r, reference in enumerate(references):
