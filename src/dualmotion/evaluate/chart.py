@@ -14,7 +14,7 @@ COLOURS = {"two-stage": "#3a7bd5", "one-stage": "#b0b0b0"}
 
 
 def write_chart(rows: list[dict], path: Path) -> None:
-    """Bars of ``euler_mse`` mean ± SD per row of :func:`~dualmotion.evaluate.summary.summarise`."""
+    """Bars of ``euler_mse`` mean ± SD (sample) per row of :func:`~dualmotion.evaluate.summary.summarise`."""
     names = [r["reference"] for r in rows]
     x = np.arange(len(names))
     width = 0.38
@@ -23,9 +23,11 @@ def write_chart(rows: list[dict], path: Path) -> None:
     FigureCanvasAgg(figure)
     axes = figure.subplots()
     for k, interface in enumerate(INTERFACES):
-        means = [r[f"euler_mse_{interface}_mean"] for r in rows]
+        means = np.array([r[f"euler_mse_{interface}_mean"] for r in rows])
         spreads = np.nan_to_num([r[f"euler_mse_{interface}_sd"] for r in rows])
-        axes.bar(x + (k - 0.5) * width, means, width, yerr=spreads, capsize=3, label=interface,
+        # An error cannot go below zero, so neither does its bar.
+        below = np.minimum(spreads, means)
+        axes.bar(x + (k - 0.5) * width, means, width, yerr=[below, spreads], capsize=3, label=interface,
                  color=COLOURS[interface], edgecolor="#333333", linewidth=0.6)
     axes.set_xticks(x, names)
     axes.set_ylabel("MSE of Euler angles (deg²)")
