@@ -4,21 +4,23 @@ from __future__ import annotations
 
 import numpy as np
 
-from driver import DESKTOP, canvas_origin, mouse_stroke, open_app, path_stroke, state, touch_stroke, wait_for, wait_idle
+from driver import (DESKTOP, canvas_origin, lonely_point, mouse_stroke, open_app, path_stroke, state, touch_stroke,
+                    wait_for, wait_idle)
 
 
 def fresh(browser, server, **context):
     return open_app(browser, server.url + "?mode=two-stage", DESKTOP, **context)
 
 
-def test_a_touch_stroke_finds_what_the_same_mouse_stroke_finds(browser, server):
+def test_a_touch_stroke_on_a_hidpi_screen_finds_what_the_same_mouse_stroke_finds(browser, server):
     by_mouse = fresh(browser, server)
     points = path_stroke(state(by_mouse)["camera"])
     mouse_stroke(by_mouse, points)
     mouse = wait_for(by_mouse, "s.chosen.global !== null")
 
-    by_finger = fresh(browser, server, has_touch=True)
-    assert state(by_finger)["camera"] == state(by_mouse)["camera"]  # same layout, same default view
+    # Twice the device pixels: the page still speaks CSS pixels and the same camera to the server.
+    by_finger = fresh(browser, server, has_touch=True, device_scale_factor=2)
+    assert state(by_finger)["camera"] == state(by_mouse)["camera"]
     touch_stroke(by_finger, points)
     finger = wait_for(by_finger, "s.chosen.global !== null")
     assert finger["shadows"] == 5
@@ -75,5 +77,21 @@ def test_wheel_zooms_and_select_mode_drags_orbit(browser, server):
     page.keyboard.press("d")
     assert state(page)["tool"] == "draw"
     assert page.get_by_test_id("tool-draw").get_attribute("aria-checked") == "true"
+    assert page.errors == []
+    page.context.close()
+
+
+def test_hovering_a_shadow_previews_it_and_leaving_restores_the_choice(browser, server):
+    page = fresh(browser, server)
+    mouse_stroke(page, path_stroke(state(page)["camera"]))
+    s = wait_for(page, "s.chosen.global !== null")
+    x0, y0 = canvas_origin(page)
+    x, y = lonely_point(s["shadowPaths"], 2)
+    page.mouse.move(x0 + x, y0 + y)
+    hovered = wait_for(page, f"s.previewing === {s['shadowWindows'][2]!r}".replace("'", '"'))
+    assert hovered["hovered"] == 2 and hovered["chosen"] == s["chosen"]  # a preview is not a choice
+    page.mouse.move(x0 + 5, y0 + 5)
+    left = wait_for(page, "s.previewing === null && s.hovered === -1")
+    assert left["chosen"] == s["chosen"] and left["revision"] == s["revision"]
     assert page.errors == []
     page.context.close()

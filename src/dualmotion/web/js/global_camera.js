@@ -12,7 +12,7 @@ const MIN_ELEVATION = 0.08; // radians: keep the eye above the ground
 const MAX_ELEVATION = 1.5;
 const ORBIT_SPEED = 0.008; // radians per CSS pixel
 
-export const defaultGlobalCamera = () => ({ target: [0, 0.5, 1.5], distance: 8.5, azimuth: 0.55, elevation: 0.72 });
+export const defaultGlobalCamera = () => ({ target: [0, 0.5, 1], distance: 7.5, azimuth: 0.55, elevation: 0.7 });
 
 const clamp = (x, lo, hi) => Math.min(hi, Math.max(lo, x));
 

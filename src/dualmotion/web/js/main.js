@@ -538,6 +538,7 @@ window.dualmotion = Object.freeze({
       canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
       shadows: shadows.count, shadowWindows: shadows.matches.map((m) => m.window),
       shadowPaths: shadows.screen, hovered: ui.hovered,
+      previewing: preview && character?.motion === preview ? shadows.matches[ui.hovered]?.window ?? null : null,
       chosen: { global: state.global?.window ?? null, limbs: Object.fromEntries(Object.entries(state.limbs).map(([l, r]) => [l, r.window])) },
       placement: state.global?.placement ?? null,
       frame: player.frame, frames: player.frames, playing: player.playing,

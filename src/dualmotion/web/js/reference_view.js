@@ -22,7 +22,11 @@ export class ReferenceView {
     this.azimuth = 0.5;
     this.camera = new THREE.PerspectiveCamera(40, 1, 0.05, 100);
     let last = null;
-    element.addEventListener('pointerdown', (e) => { last = e.clientX; element.setPointerCapture(e.pointerId); });
+    element.addEventListener('pointerdown', (e) => {
+      if (e.target.closest('button')) return; // the close button keeps its click
+      last = e.clientX;
+      element.setPointerCapture(e.pointerId);
+    });
     element.addEventListener('pointermove', (e) => {
       if (last === null) return;
       this.azimuth -= (e.clientX - last) * 0.01;
@@ -60,17 +64,17 @@ export class ReferenceView {
     const f = Math.min(frames - 1, Math.floor(this.time * fps));
     this.view.setFrame(f);
     const target = new THREE.Vector3().fromArray(com[f]).add(this.view.object.position);
-    const rect = this.element.getBoundingClientRect();
-    this.camera.aspect = rect.width / Math.max(1, rect.height);
+    const { width, height } = this.rect(this.element.offsetParent);
+    this.camera.aspect = width / Math.max(1, height);
     this.camera.updateProjectionMatrix();
     this.camera.position.set(target.x + 3.6 * Math.sin(this.azimuth), target.y + 0.9, target.z + 3.6 * Math.cos(this.azimuth));
     this.camera.lookAt(target);
     this.camera.updateMatrixWorld(true);
   }
 
-  /** The inset's rectangle in canvas CSS pixels, under its title bar. */
-  rect(canvas) {
-    const c = canvas.getBoundingClientRect();
+  /** The inset's rectangle under its title bar, in CSS pixels relative to `view` (the canvas, or the box it fills). */
+  rect(view) {
+    const c = view.getBoundingClientRect();
     const r = this.element.getBoundingClientRect();
     const bar = this.element.firstElementChild.getBoundingClientRect().height;
     return { left: r.left - c.left, top: r.top - c.top + bar, width: r.width, height: r.height - bar };

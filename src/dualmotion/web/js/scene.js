@@ -106,10 +106,8 @@ export function createScene(canvas) {
     renderer.setViewport(rect.left, y, rect.width, rect.height);
     renderer.setScissor(rect.left, y, rect.width, rect.height);
     renderer.setScissorTest(true);
-    renderer.setClearColor(0xffffff);
     renderer.clear();
     renderer.render(scene, insetCamera);
-    renderer.setClearColor(BACKGROUND);
     renderer.setScissorTest(false);
   }
 

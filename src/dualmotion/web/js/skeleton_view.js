@@ -12,7 +12,7 @@ import * as THREE from 'three';
 
 const BONE_RADIUS = 0.028;
 const JOINT_RADIUS = 0.038;
-const HEAD_RADIUS = 0.1;
+const HEAD_RADIUS = 0.085;
 const RIGID_TOLERANCE = 0.01; // metres of bone-length change still called rigid
 
 const cylinder = new THREE.CylinderGeometry(1, 1, 1, 10, 1).translate(0, 0.5, 0);
