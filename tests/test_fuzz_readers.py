@@ -168,6 +168,14 @@ def with_token(line: str, k: int, token: str) -> str:
     return " ".join(parts)
 
 
+def drawn_line(data, cases: list[Case], suffix: str, keyword: str) -> tuple[Case, list[str], int]:
+    """A seed file with ``suffix``, its lines, and the index of a line starting with ``keyword``."""
+    case = data.draw(st.sampled_from([c for c in cases if c.suffix == suffix]), label="case")
+    lines = case.text.split("\n")
+    n = data.draw(st.sampled_from([n for n, line in enumerate(lines) if line.split()[:1] == [keyword]]), label="line")
+    return case, lines, n
+
+
 @st.composite
 def mutations(draw, text: str) -> str:
     """``text`` broken one way: truncated, lines deleted, duplicated, swapped, or junk spliced in."""
@@ -264,9 +272,7 @@ def test_corrupt_gzip_is_refused_or_read(cases, scratch, data):
 @FUZZ
 @given(data=st.data())
 def test_bvh_wrong_channel_count_is_refused(cases, scratch, data):
-    case = data.draw(st.sampled_from([c for c in cases if c.suffix == ".bvh"]), label="case")
-    lines = case.text.split("\n")
-    n = data.draw(st.sampled_from([n for n, line in enumerate(lines) if line.split()[:1] == ["CHANNELS"]]), label="line")
+    case, lines, n = drawn_line(data, cases, ".bvh", "CHANNELS")
     old = int(lines[n].split()[1])
     lines[n] = with_token(lines[n], 1, str(data.draw(st.integers(0, 12).filter(lambda c: c != old), label="count")))
     result = read_or_error(case, saved(scratch, case, "\n".join(lines)))
@@ -277,9 +283,7 @@ def test_bvh_wrong_channel_count_is_refused(cases, scratch, data):
 @FUZZ
 @given(data=st.data())
 def test_asf_changed_dofs_read_the_real_amc_or_name_its_line(cases, scratch, data):
-    case = data.draw(st.sampled_from([c for c in cases if c.suffix == ".asf"]), label="case")
-    lines = case.text.split("\n")
-    n = data.draw(st.sampled_from([n for n, line in enumerate(lines) if line.split()[:1] == ["dof"]]), label="line")
+    case, lines, n = drawn_line(data, cases, ".asf", "dof")
     dofs = data.draw(st.lists(st.sampled_from(DOFS), unique=True, max_size=len(DOFS)), label="dofs")
     changed = len(dofs) != len(lines[n].split()) - 1
     lines[n] = " ".join(["dof", *dofs])
