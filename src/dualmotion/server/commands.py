@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import socket
-import sys
 import webbrowser
 from pathlib import Path
 
@@ -46,23 +46,16 @@ def url(sock: socket.socket) -> str:
     return f"http://[{host}]:{port}/" if ":" in host else f"http://{host}:{port}/"
 
 
-def _open_database(path: Path | None):
-    try:
-        from dualmotion.database import Database
-    except ImportError:
-        # The database layer is still being written; serve the page and the designs meanwhile.
-        print("dualmotion: warning: no motion database yet (dualmotion.database is missing)", file=sys.stderr)
-        return None
-    return Database.open(path) if path else Database.open_default()
-
-
 def serve(args: argparse.Namespace) -> int:
     import uvicorn
 
+    from dualmotion.database import Database
     from dualmotion.server.app import create_app
     from dualmotion.server.designs import default_path
 
-    app = create_app(_open_database(args.db), args.designs or default_path())
+    # The design store reports a file it had to move aside through logging.
+    logging.basicConfig(format="dualmotion: %(message)s", level=logging.INFO)
+    app = create_app(Database.open(args.db) if args.db else Database.open_default(), args.designs or default_path())
     sock = listen(args.host, args.port)
     address = url(sock)
     # Printed once the socket listens: connections made from now on are answered.

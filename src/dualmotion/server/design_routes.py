@@ -15,7 +15,7 @@ from fastapi.responses import Response
 
 from dualmotion.server import models
 from dualmotion.server.designs import DesignStore
-from dualmotion.server.engine_routes import BVH_RESPONSE, Db, bvh_download, composed, composed_display, window_index
+from dualmotion.server.engine_routes import BVH_RESPONSE, Db, bvh_download, check_windows, composed, composed_display
 
 router = APIRouter(prefix="/api/designs")
 
@@ -46,13 +46,11 @@ def get_design(design_id: DesignId, store: Store) -> dict:
 
 
 @router.post("/{design_id}/steps", response_model=models.Design)
-def add_step(design_id: DesignId, body: models.NewStep, store: Store, request: Request) -> dict:
+def add_step(design_id: DesignId, body: models.NewStep, store: Store, db: Db) -> dict:
     """Record a new undo step (a stroke, a choice, a stage or limb switch); drops the redo branch."""
     choice = body.state.choice()
-    db = request.app.state.db
-    if choice is not None and db is not None:
-        for window in [choice.global_.window, *choice.limbs.values()]:
-            window_index(db, window)
+    if choice is not None:
+        check_windows(db, choice)
     return store.add_step(design_id, body.base_revision, body.label,
                           body.state.model_dump_json(by_alias=True))
 

@@ -11,14 +11,21 @@ from __future__ import annotations
 import importlib
 import re
 from time import perf_counter
-from typing import Annotated, Any, get_args
+from typing import Annotated, Any
 
 import numpy as np
 from fastapi import APIRouter, Depends, HTTPException, Query, Request, UploadFile
 from fastapi.responses import Response
 
+from dualmotion.compose import Design, compose, place
+from dualmotion.database import LIMBS, Database
 from dualmotion.errors import DatabaseError
+from dualmotion.io import bvh_text
+from dualmotion.motion.motion import Motion
+from dualmotion.motion.profile import detect_profile
 from dualmotion.server import models
+from dualmotion.server.display import display_response
+from dualmotion.server.reference import read_reference
 
 router = APIRouter(prefix="/api")
 
@@ -31,19 +38,16 @@ def _engine(module: str) -> Any:
         raise HTTPException(503, f"{module} is not built yet ({error})") from None
 
 
-def database(request: Request) -> Any:
-    db = request.app.state.db
-    if db is None:
-        raise HTTPException(503, "no motion database is loaded yet")
-    return db
+def database(request: Request) -> Database:
+    return request.app.state.db
 
 
-Db = Annotated[Any, Depends(database)]
+Db = Annotated[Database, Depends(database)]
 Coordinate = Annotated[float, Query(allow_inf_nan=False, ge=-1e4, le=1e4)]
 Yaw = Annotated[float, Query(allow_inf_nan=False, ge=-1e3, le=1e3)]
 
 
-def window_index(db: Any, window_id: str) -> int:
+def window_index(db: Database, window_id: str) -> int:
     """The window's row in ``db``, or 404 naming the unknown id."""
     try:
         return db.window_index(window_id)
@@ -56,12 +60,7 @@ def info(db: Db) -> dict:
     """How much the loaded database holds."""
     return {"clips": len(db.clips), "windows": db.n_windows, "frames": int(db.com.shape[0]),
             "fps": db.fps, "window_length": db.window_length, "skeletons": len(db.skeletons),
-            "limbs": list(get_args(models.Limb))}
-
-
-def window_profile(db: Any, w: int) -> Any:
-    """The skeleton profile of window ``w``'s clip."""
-    return db.profiles[db.clips[db.window_clip[w]].skeleton]
+            "limbs": list(LIMBS)}
 
 
 def _camera(camera: models.Camera) -> Any:
@@ -102,27 +101,27 @@ def query_one_stage_limb(body: models.OneStageLimbQuery, db: Db) -> dict:
 @router.get("/windows/{window_id}/motion", response_model=models.DisplayMotion)
 def window_motion(window_id: str, db: Db, x: Coordinate = 0.0, z: Coordinate = 0.0, yaw: Yaw = 0.0) -> Response:
     """One database window, placed at ``(x, 0, z)`` and turned by ``yaw``."""
-    display = _engine("dualmotion.server.display")
-    compose = _engine("dualmotion.compose")
     w = window_index(db, window_id)
     placement = {"translation": [x, 0.0, z], "yaw": yaw}
-    return display.display_response(compose.place(db.window_motion(w), placement), window_profile(db, w))
+    return display_response(place(db.window_motion(w), placement), db.profile_of(w))
 
 
-def composed(db: Any, choice: models.DesignChoice) -> Any:
-    """The motion a choice of windows makes (404 for an unknown window)."""
-    compose = _engine("dualmotion.compose")
+def check_windows(db: Database, choice: models.DesignChoice) -> None:
+    """404 naming the first window of ``choice`` the database does not have."""
     for window in [choice.global_.window, *choice.limbs.values()]:
         window_index(db, window)
-    design = compose.Design(choice.global_.window, choice.global_.placement.model_dump(), dict(choice.limbs))
-    return compose.compose(db, design)
 
 
-def composed_display(db: Any, choice: models.DesignChoice) -> Response:
-    """The composed motion as DisplayMotion; the body's skeleton is the composite's."""
-    display = _engine("dualmotion.server.display")
+def composed(db: Database, choice: models.DesignChoice) -> Motion:
+    """The motion a choice of windows makes (404 for an unknown window)."""
+    check_windows(db, choice)
+    return compose(db, Design(choice.global_.window, choice.global_.placement.model_dump(), dict(choice.limbs)))
+
+
+def composed_display(db: Database, choice: models.DesignChoice) -> Response:
+    """The composed motion as DisplayMotion; the composite has the body window's skeleton."""
     motion = composed(db, choice)
-    return display.display_response(motion, window_profile(db, window_index(db, choice.global_.window)))
+    return display_response(motion, db.profile_of(window_index(db, choice.global_.window)))
 
 
 @router.post("/compose", response_model=models.DisplayMotion)
@@ -131,11 +130,10 @@ def compose_choice(choice: models.DesignChoice, db: Db) -> Response:
     return composed_display(db, choice)
 
 
-def bvh_download(motion: Any, name: str) -> Response:
+def bvh_download(motion: Motion, name: str) -> Response:
     """BVH text offered as a file called after ``name``."""
-    io = _engine("dualmotion.io")
     filename = re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.") or "dualmotion"
-    return Response(io.bvh_text(motion), media_type="text/plain; charset=utf-8",
+    return Response(bvh_text(motion), media_type="text/plain; charset=utf-8",
                     headers={"Content-Disposition": f'attachment; filename="{filename}.bvh"'})
 
 
@@ -151,8 +149,5 @@ def export(choice: models.DesignChoice, db: Db) -> Response:
 @router.post("/reference", response_model=models.DisplayMotion)
 def reference(file: UploadFile, db: Db) -> Response:
     """A BVH file (plain or gzipped) to show beside the character; parsed in memory, never stored."""
-    display = _engine("dualmotion.server.display")
-    reference = _engine("dualmotion.server.reference")
-    profile = _engine("dualmotion.motion.profile")
-    motion = reference.read_reference(file.file.read(), file.filename or "upload.bvh", db.fps)
-    return display.display_response(motion, profile.detect_profile(motion.skeleton))
+    motion = read_reference(file.file.read(), file.filename or "upload.bvh", db.fps)
+    return display_response(motion, detect_profile(motion.skeleton))

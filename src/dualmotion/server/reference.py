@@ -14,7 +14,7 @@ import zlib
 from pathlib import PurePath
 
 from dualmotion.errors import MotionFileError
-from dualmotion.io import bvh_unit_scale, parse_bvh
+from dualmotion.io import bvh_unit_scale, decode_text, parse_bvh
 from dualmotion.io.units import scaled
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.resample import resample
@@ -40,24 +40,19 @@ def read_reference(data: bytes, filename: str, fps: float) -> Motion:
     name = PurePath(filename.replace("\\", "/")).name or "upload.bvh"
     if not name.lower().endswith(SUFFIXES):
         raise MotionFileError(name, None, "expected a BVH file (.bvh or .bvh.gz)")
-    motion = parse_bvh(_text(data, name), name)
+    motion = parse_bvh(decode_text(_unzipped(data, name), name), name)
     return resample(scaled(motion, bvh_unit_scale(motion.skeleton)), fps)
 
 
-def _text(data: bytes, name: str) -> str:
-    if data[:2] == GZIP_MAGIC:
-        try:
-            with gzip.GzipFile(fileobj=io.BytesIO(data)) as unzipped:
-                data = unzipped.read(MAX_TEXT_BYTES + 1)
-        except (gzip.BadGzipFile, EOFError, zlib.error) as error:
-            raise MotionFileError(name, None, f"corrupt gzip data ({error or 'truncated'})") from None
-    if len(data) > MAX_TEXT_BYTES:
-        raise MotionFileError(name, None, f"unzips to more than {MAX_TEXT_BYTES // MB} MB")
-    if not data.strip():
-        raise MotionFileError(name, None, "file is empty")
+def _unzipped(data: bytes, name: str) -> bytes:
+    """``data`` gunzipped if it is gzip, stopping past :data:`MAX_TEXT_BYTES` (the reader's own limit is far larger)."""
+    if data[:2] != GZIP_MAGIC:
+        return data
     try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        line = data.count(b"\n", 0, error.start) + 1
-        raise MotionFileError(name, line, f"not UTF-8 text (byte 0x{data[error.start]:02x})") from None
-    return text.replace("\r\n", "\n").replace("\r", "\n")
+        with gzip.GzipFile(fileobj=io.BytesIO(data)) as unzipped:
+            data = unzipped.read(MAX_TEXT_BYTES + 1)
+    except (gzip.BadGzipFile, EOFError, zlib.error) as error:
+        raise MotionFileError(name, None, f"corrupt gzip data ({error or 'truncated'})") from None
+    if len(data) > MAX_TEXT_BYTES:
+        raise MotionFileError(name, None, f"unzips to more than the {MAX_TEXT_BYTES // MB} MB upload limit")
+    return data
