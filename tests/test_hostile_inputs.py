@@ -202,15 +202,14 @@ def test_malformed_design_ids_are_refused(client, design):
     assert_readable(client.post(f"/api/designs/{design}/undo"), 404, 422)
 
 
-def test_an_upload_declared_too_large_is_refused_before_it_is_sent(client):
+def test_bodies_declared_too_large_are_refused_before_they_are_sent(client):
+    # The server answers from the Content-Length alone; the client never sends the promised bytes.
     response = client.post("/api/reference", content=b"", headers={
         "content-type": "multipart/form-data; boundary=x", "content-length": str(UPLOAD_LIMIT * 4)})
-    assert "MB" in assert_readable(response, 413)
-    response = post_raw(client, "/api/designs", b"")
-    assert_readable(response, 201)  # an empty body is the optional body left out
+    assert "16 MB" in assert_readable(response, 413)
     response = client.post("/api/designs", content=b"{}", headers={"content-type": "application/json",
                                                                     "content-length": str(JSON_LIMIT + 1)})
-    assert_readable(response, 413, 400)
+    assert "4 MB" in assert_readable(response, 413)
 
 
 def test_a_gzip_bomb_upload_is_refused(client):
