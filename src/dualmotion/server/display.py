@@ -12,7 +12,7 @@ import json
 import numpy as np
 from fastapi.responses import Response
 
-from dualmotion.compose import LIMBS
+from dualmotion.database import LIMBS
 from dualmotion.motion.body_frame import heading, to_body_frame
 from dualmotion.motion.kinematics import forward_kinematics
 from dualmotion.motion.mass import centre_of_mass

@@ -13,6 +13,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue
 
+from dualmotion.database import LIMBS
+
 # A stroke of a few seconds at a pointer's 60-240 Hz is a few hundred points; the
 # bound leaves room for slow, careful strokes while keeping requests small.
 MAX_STROKE_POINTS = 10_000
@@ -20,7 +22,7 @@ MAX_MATCHES = 50
 # The page's own view state (orbit target, distances, ...): small by nature.
 MAX_CAMERA_STATE_BYTES = 16_384
 
-Limb = Literal["head", "left_hand", "right_hand"]
+Limb = Literal[LIMBS]
 Space = Literal["screen", "ground"]
 Mode = Literal["two-stage", "one-stage"]
 Stage = Literal["global", "local"]
