@@ -68,17 +68,20 @@ class Server:
         return response
 
     def warm_up(self) -> None:
-        """One query of each kind, so that compiling the search kernels (first run after an
-        install or a change) happens here and not inside a browser test's wait."""
+        """One query of each kind the page makes and one composition, so that compiling the
+        search kernels (first run after an install or a change) happens here, not inside a
+        browser test's wait."""
         # Camera.look_at([0, 6, 8], [0, 0, 0], [0, 1, 0], 50, 1280, 800), column-major.
         camera = {"view_projection": [1.3403, 0, 0, 0, 0, 1.7156, -0.6001, -0.6, 0, -1.2867, -0.8002, -0.8,
                                       0, 0, 9.802, 10], "width": 1280, "height": 800}
         stroke = [[600, 500], [640, 480], [700, 470], [760, 440]]
-        for kind, extra in [("global", {}), ("local", {"limb": "left_hand"}),
+        for kind, extra in [("global", {"space": "ground"}), ("local", {"limb": "left_hand"}),
                             ("one-stage-limb", {"limb": "left_hand", "placement": {"translation": [0, 0, 0], "yaw": 0}})]:
             for partial in (True, False):
-                self.post(f"api/query/{kind}", {"points": stroke, "camera": camera, "partial": partial, **extra},
-                          timeout=600)
+                found = self.post(f"api/query/{kind}", {"points": stroke, "camera": camera, "partial": partial,
+                                                        **extra}, timeout=600).json()["matches"]
+        window = found[0]["window"]
+        self.post("api/compose", {"global": {"window": window}, "limbs": {"left_hand": window}}, timeout=600)
 
 
 @pytest.fixture(scope="session")

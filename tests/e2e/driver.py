@@ -80,7 +80,7 @@ def touch_stroke(page: Page, points) -> None:
     cdp.detach()
 
 
-def densify(points, step: float = 6.0) -> list[list[float]]:
+def densify(points, step: float = 8.0) -> list[list[float]]:
     """Points every ``step`` pixels along a polyline, as a pointer reports a drag."""
     points = np.asarray(points, float)
     out = [points[0]]

@@ -56,30 +56,28 @@ export class DesignStore {
     return this.design?.id ?? null;
   }
 
-  // Run `task` after everything queued before it; its failure is reported and
-  // rethrown to the caller, the queue itself carries on.
+  // Run `task` after everything queued before it. A failure is reported (the
+  // caller gets null) and the queue carries on.
   enqueue(task) {
-    const run = this.queue.then(async () => {
-      this.busy += 1;
-      this.saving(true);
-      try {
-        return await task();
-      } finally {
-        this.busy -= 1;
-        this.saving(this.busy > 0);
-      }
+    this.busy += 1;
+    this.saving(true);
+    const run = this.queue.then(task).finally(() => {
+      this.busy -= 1;
+      this.saving(this.busy > 0);
     });
     this.queue = run.catch(() => {});
     return run.catch((e) => this.failed(e));
   }
 
   async failed(e) {
+    this.error(e);
     if (e.status === 409 && this.design) {
       // Edited elsewhere (another tab): show what the server has now.
-      this.accept(await api.getDesign(this.design.id), 'conflict');
-      this.error(new Error('This design was changed in another window; showing its latest state.'));
-    } else {
-      this.error(e);
+      try {
+        this.accept(await api.getDesign(this.design.id), 'conflict');
+      } catch (again) {
+        this.error(again);
+      }
     }
     return null;
   }

@@ -15,10 +15,12 @@ import { LimbPath } from './limb_path.js';
 import { LiveQuery } from './live_query.js';
 import { bindLoadDialog, showLoadDialog } from './load_dialog.js';
 import { applyLocalCamera, defaultLocalCamera, isLocalCamera, localPose, orbitLocal, zoomLocal } from './local_camera.js';
+import { MotionCache, choiceOf, choiceWith } from './motions.js';
+import { Overlay } from './overlay.js';
 import { Player } from './player.js';
 import { ReferenceView } from './reference_view.js';
 import { cameraJson, createScene } from './scene.js';
-import { anchorPath, pathOnScreen, smoothPath } from './screen_path.js';
+import { anchorPath } from './screen_path.js';
 import { Shadows } from './shadows.js';
 import { SkeletonView } from './skeleton_view.js';
 import { StrokeInput } from './stroke_input.js';
@@ -27,12 +29,10 @@ import { initToasts, toast, toastError } from './toast.js';
 import { bindToolbar, renderToolbar } from './toolbar.js';
 
 const LIMB_NAMES = { head: 'head', left_hand: 'left hand', right_hand: 'right hand' };
-const MOTION_CACHE = 24;
 
 const $ = (id) => document.querySelector(`[data-testid="${id}"]`);
 const canvas = $('canvas');
-const overlay = document.getElementById('overlay');
-const ctx2d = overlay.getContext('2d');
+const overlay = new Overlay(document.getElementById('overlay'));
 const view = createScene(canvas);
 const player = new Player();
 const shadows = new Shadows();
@@ -57,6 +57,7 @@ let preview = null; // DisplayMotion of a hovered candidate
 let character = null;
 let stroke = null; // the drawn stroke of the current context, anchored (see screen_path.js)
 let session = null; // the stroke being drawn: { context, camera, points, live }
+let refused = false; // the stroke being drawn cannot be matched here (said once, then ignored)
 let pending = 0;
 
 const design = new DesignStore({
@@ -102,33 +103,7 @@ function syncShadows() {
 
 // ---- motions ----
 
-const motions = new Map(); // JSON of a DesignChoice -> Promise<DisplayMotion>
-
-function motionFor(choice) {
-  const key = JSON.stringify(choice);
-  if (!motions.has(key)) {
-    const request = track(api.compose(choice));
-    request.catch(() => motions.delete(key));
-    motions.set(key, request);
-    if (motions.size > MOTION_CACHE) motions.delete(motions.keys().next().value);
-  }
-  return motions.get(key);
-}
-
-function choiceOf(s) {
-  if (!s.global) return null;
-  const limbs = Object.fromEntries(Object.entries(s.limbs).map(([limb, r]) => [limb, r.window]));
-  return { global: { window: s.global.window, placement: s.global.placement }, limbs };
-}
-
-/** The choice with one candidate swapped in: what hovering or choosing it would give. */
-function choiceWith(c, match) {
-  const choice = choiceOf(state);
-  if (c.kind === 'global') {
-    return { global: { window: match.window, placement: match.placement }, limbs: choice?.limbs ?? {} };
-  }
-  return { ...choice, limbs: { ...choice.limbs, [c.limb]: match.window } };
-}
+const motions = new MotionCache((choice) => track(api.compose(choice)));
 
 let motionToken = 0;
 
@@ -140,7 +115,7 @@ function refreshMotion() {
     showCharacter();
     return Promise.resolve();
   }
-  return motionFor(choice).then((m) => {
+  return motions.get(choice).then((m) => {
     if (token !== motionToken) return;
     motion = m;
     showCharacter();
@@ -253,7 +228,7 @@ function hover(point) {
     showCharacter();
     return;
   }
-  motionFor(choiceWith(context(), match)).then((m) => {
+  motions.get(choiceWith(state, context(), match)).then((m) => {
     if (ui.hovered !== i) return;
     preview = m;
     showCharacter();
@@ -263,10 +238,11 @@ function hover(point) {
 // ---- design state in and out ----
 
 function cameraState() {
-  return {
+  // A copy: the cameras in `ui` keep changing under a drag.
+  return structuredClone({
     global: ui.globalCam, local: ui.localCam, stage: state.stage, limb: state.limb,
     target: ui.target, timeline: ui.timeline, interval: ui.interval,
-  };
+  });
 }
 
 /** The view changed: `settled` for a switch (saved at once), not for each step of a drag. */
@@ -281,8 +257,8 @@ function applyState(next, restoreView) {
   state = { ...emptyState(next.mode), ...next, limbs: next.limbs ?? {} };
   const v = state.camera_state ?? {};
   if (restoreView) {
-    ui.globalCam = isGlobalCamera(v.global) ? v.global : defaultGlobalCamera();
-    ui.localCam = isLocalCamera(v.local) ? v.local : defaultLocalCamera();
+    ui.globalCam = isGlobalCamera(v.global) ? structuredClone(v.global) : defaultGlobalCamera();
+    ui.localCam = isLocalCamera(v.local) ? structuredClone(v.local) : defaultLocalCamera();
     ui.target = ['body', ...Object.keys(LIMB_NAMES)].includes(v.target) ? v.target : 'body';
     ui.timeline = v.timeline === true;
     ui.interval = Number.isInteger(v.interval) ? v.interval : 10;
@@ -384,8 +360,8 @@ async function loadReference(file) {
 const run = (action) => (...args) => Promise.resolve().then(() => action(...args)).catch(toastError);
 
 bindToolbar(document, {
-  undo: run(() => design.undo()),
-  redo: run(() => design.redo()),
+  undo: run(() => design.design?.can_undo && design.undo()),
+  redo: run(() => design.design?.can_redo && design.redo()),
   load: run(() => showLoadDialog($('load-dialog'), design.id)),
   save: run(save),
   tool: (tool) => { ui.tool = tool; refreshUi(); },
@@ -413,13 +389,22 @@ $('reference-close').addEventListener('click', () => reference.clear());
 new StrokeInput(canvas, {
   mode: () => ui.tool,
   strokeMove: (points) => {
-    if (!session) session = startStroke();
-    if (!session) return;
+    if (refused) return;
+    if (!session) {
+      session = startStroke();
+      refused = !session;
+      if (refused) return;
+      refreshUi();
+    }
     session.points = points;
     session.live.update(points);
   },
-  strokeEnd: (points) => endStroke(points.slice()),
+  strokeEnd: (points) => {
+    refused = false;
+    endStroke(points.slice());
+  },
   strokeCancel: () => {
+    refused = false;
     if (!session) return;
     session.live.cancel();
     session = null;
@@ -436,9 +421,9 @@ new StrokeInput(canvas, {
     viewChanged();
   },
   pan: (dx, dy) => {
-    // The local camera is tied to the body; panning there would only lose the character.
-    if (state.stage === 'local') return;
-    panGlobal(ui.globalCam, dx, dy, view.camera.fov, view.size.height);
+    // The local camera looks at the centre of mass by definition: there a pan turns it around the body.
+    if (state.stage === 'local') orbitLocal(ui.localCam, dx, dy);
+    else panGlobal(ui.globalCam, dx, dy, view.camera.fov, view.size.height);
     viewChanged();
   },
   zoom: (factor) => {
@@ -449,6 +434,9 @@ new StrokeInput(canvas, {
 });
 
 window.addEventListener('pagehide', () => design.flushCamera());
+// Whatever slips past the handlers above still reaches the person, never only the console.
+window.addEventListener('error', (e) => toastError(e.error ?? e.message));
+window.addEventListener('unhandledrejection', (e) => toastError(e.reason));
 
 // ---- drawing every frame ----
 
@@ -477,35 +465,10 @@ function refreshUi() {
   $('status').textContent = `${design.design?.name ?? 'New design'} · ${saved} · ${where}`;
 }
 
-function drawOverlay(camera) {
-  const dpr = view.renderer.getPixelRatio();
-  const { width, height } = view.size;
-  if (overlay.width !== Math.round(width * dpr) || overlay.height !== Math.round(height * dpr)) {
-    overlay.width = Math.round(width * dpr);
-    overlay.height = Math.round(height * dpr);
-  }
-  ctx2d.setTransform(dpr, 0, 0, dpr, 0, 0);
-  ctx2d.clearRect(0, 0, width, height);
-  const c = context();
-  shadows.layout(camera);
-  shadows.draw(ctx2d, { chosen: session ? null : record(c)?.window, hovered: ui.hovered });
-  const points = session ? smoothPath(session.points) : stroke && pathOnScreen(stroke, camera);
-  if (!points || points.length < 2) return;
-  ctx2d.save();
-  ctx2d.lineCap = 'round';
-  ctx2d.lineJoin = 'round';
-  ctx2d.lineWidth = session ? 3.5 : 2.5;
-  ctx2d.strokeStyle = session ? 'rgba(31, 38, 51, 0.9)' : 'rgba(31, 38, 51, 0.45)';
-  ctx2d.beginPath();
-  ctx2d.moveTo(points[0][0], points[0][1]);
-  for (const [x, y] of points.slice(1)) ctx2d.lineTo(x, y);
-  ctx2d.stroke();
-  ctx2d.restore();
-}
-
 let lastTime = performance.now();
 
 function animate(now) {
+  requestAnimationFrame(animate); // first: one failing frame must not stop the view
   const dt = Math.min(0.1, (now - lastTime) / 1000);
   lastTime = now;
   view.resize();
@@ -519,12 +482,13 @@ function animate(now) {
   reference.update(dt, player.playing);
   view.render();
   if (reference.motion) view.renderInset(reference.rect(canvas), reference.camera);
-  drawOverlay(contextCamera(context()));
+  overlay.draw(view.size, view.renderer.getPixelRatio(), contextCamera(context()), {
+    shadows, chosen: session ? null : record(context())?.window, hovered: ui.hovered, live: session?.points, stroke,
+  });
   renderControls(document.querySelector('.controls'), {
     playing: player.playing, frame: f, frames: player.frames, timeline: ui.timeline,
     interval: ui.interval, radius: ui.localCam.distance, stage: state.stage,
   });
-  requestAnimationFrame(animate);
 }
 
 // ---- the test hook (read-only) ----

@@ -61,8 +61,10 @@ function groundGrid() {
 }
 
 export function createScene(canvas) {
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
-  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+  const ratio = Math.min(window.devicePixelRatio || 1, 2);
+  // At two device pixels per CSS pixel edges are smooth already; multisampling would only cost.
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: ratio < 2 });
+  renderer.setPixelRatio(ratio);
   renderer.setClearColor(BACKGROUND);
   renderer.autoClear = false;
 
