@@ -1,0 +1,44 @@
+// The 2-D layer over the WebGL canvas: the stroke being drawn (smoothed for
+// display only), the stroke of the current stage once drawn, and the
+// shadows. Sized in CSS pixels like the canvas beneath, drawn at the device
+// pixel ratio so lines stay sharp.
+//
+//   const overlay = new Overlay(canvasElement);
+//   overlay.draw(size, dpr, camera, { shadows, chosen, hovered, live, stroke });
+
+import { pathOnScreen, smoothPath } from './screen_path.js';
+
+const INK = 'rgba(31, 38, 51, 0.9)';
+const INK_DONE = 'rgba(31, 38, 51, 0.45)';
+
+export class Overlay {
+  constructor(element) {
+    this.element = element;
+    this.ctx = element.getContext('2d');
+  }
+
+  /** `live`: raw points being drawn, or null; `stroke`: the anchored stroke of the stage, or null. */
+  draw({ width, height }, dpr, camera, { shadows, chosen, hovered, live, stroke }) {
+    const { element, ctx } = this;
+    if (element.width !== Math.round(width * dpr) || element.height !== Math.round(height * dpr)) {
+      element.width = Math.round(width * dpr);
+      element.height = Math.round(height * dpr);
+    }
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.clearRect(0, 0, width, height);
+    shadows.layout(camera);
+    shadows.draw(ctx, { chosen, hovered });
+    const points = live ? smoothPath(live) : stroke && pathOnScreen(stroke, camera);
+    if (!points || points.length < 2) return;
+    ctx.save();
+    ctx.lineCap = 'round';
+    ctx.lineJoin = 'round';
+    ctx.lineWidth = live ? 3.5 : 2.5;
+    ctx.strokeStyle = live ? INK : INK_DONE;
+    ctx.beginPath();
+    ctx.moveTo(points[0][0], points[0][1]);
+    for (const [x, y] of points.slice(1)) ctx.lineTo(x, y);
+    ctx.stroke();
+    ctx.restore();
+  }
+}
