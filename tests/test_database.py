@@ -17,7 +17,7 @@ from dualmotion.database import LIMBS, Database
 from dualmotion.database.build import build_database
 from dualmotion.database.default import DEFAULT_PATH, read_record, sha256
 from dualmotion.database.floor import foot_joints
-from dualmotion.database.storage import write_dmdb
+from dualmotion.database.storage import MAGIC, PREAMBLE, read_dmdb, write_dmdb
 from dualmotion.database.tpose import drop_leading_tpose
 from dualmotion.errors import DatabaseError, ProfileError
 from dualmotion.io import read_motion
@@ -183,6 +183,40 @@ def test_damaged_files_raise_database_errors(db, tmp_path):
             Database.open(tmp_path / name)
     with pytest.raises(DatabaseError, match="no such database file"):
         Database.open(tmp_path / "absent.dmdb")
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda h: h["clips"][0].update(frame_offset=10**9), "clip 0 frame_offset is 1000000000, expected a whole number"),
+    (lambda h: h["clips"][1].update(moving_joints=[0, 99]), "clip 1 moving joint is 99"),
+    (lambda h: h["skeletons"][0]["parents"].__setitem__(3, 7), "joints must be ordered parent before child"),
+    (lambda h: h["skeletons"][0]["profile"].update(head="tail"), "no such joints (head: 'tail')"),
+    (lambda h: h.update(fps="fast"), "fps is 'fast', expected a positive number"),
+    (lambda h: h.update(window_length=10**6), "windows run past the end of their clips"),
+])
+def test_damaged_headers_are_named_not_trusted(db, tmp_path, edit, message):
+    header, arrays = read_dmdb(db.path)
+    header = json.loads(json.dumps(header))
+    edit(header)
+    damaged = tmp_path / "edited.dmdb"
+    write_dmdb(damaged, header, arrays)
+    with pytest.raises(DatabaseError) as error:
+        Database.open(damaged)
+    assert str(damaged) in str(error.value) and message in str(error.value)
+
+
+@pytest.mark.parametrize("spec, message", [
+    ({"dtype": "|O", "shape": [2], "offset": 0}, "array 'x' has a bad layout"),
+    ({"dtype": "<f4", "shape": [10**12], "offset": 0}, "array 'x' runs past the data"),
+    ({"dtype": "<f4", "shape": [2], "offset": 3}, "array 'x' has a bad layout"),
+    ({"dtype": "<f4", "shape": [True], "offset": 0}, "array 'x' has a bad layout"),
+])
+def test_damaged_array_layouts_are_refused(tmp_path, spec, message):
+    text = json.dumps({"arrays": {"x": spec}, "data_bytes": 64}).encode()
+    path = tmp_path / "layout.dmdb"
+    start = -(-(PREAMBLE.size + len(text)) // 64) * 64
+    path.write_bytes((PREAMBLE.pack(MAGIC, 1, len(text)) + text).ljust(start + 64, b"\0"))
+    with pytest.raises(DatabaseError, match=f"layout.dmdb: damaged header \\({message}"):
+        read_dmdb(path)
 
 
 def test_writes_are_atomic_and_failures_are_database_errors(tmp_path):

@@ -27,7 +27,8 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from dualmotion import __version__
-from dualmotion.database.database import LIMBS, QUATERNION_SCALE, Database, skeleton_json
+from dualmotion.database.database import QUATERNION_SCALE, Database
+from dualmotion.database.header import LIMBS, skeleton_json
 from dualmotion.database.floor import floor_height
 from dualmotion.database.sources import clip_ids, find_descriptions, motion_files, read_descriptions
 from dualmotion.database.storage import write_dmdb

@@ -10,35 +10,21 @@ metres with the floor at y = 0 (estimated per clip from the feet).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from dualmotion.errors import DatabaseError, ProfileError
-from dualmotion.motion.motion import Motion
-from dualmotion.motion.profile import SkeletonProfile, detect_profile
-from dualmotion.motion.skeleton import Skeleton
+from dualmotion.database.header import LIMBS, Clip, decode
 from dualmotion.database.storage import read_dmdb
+from dualmotion.errors import DatabaseError
+from dualmotion.motion.motion import Motion
+from dualmotion.motion.profile import SkeletonProfile
 
-LIMBS = ("head", "left_hand", "right_hand")
 # Local rotations are stored as int16 quaternions, component x QUATERNION_SCALE:
 # half the size of float32, and a turn of at most 6e-5 rad per joint, which
 # moves a hand less than 0.3 mm at the end of the whole chain.
 QUATERNION_SCALE = 32767
 DEFAULT_PATH = Path(__file__).resolve().parent / "data" / "default.dmdb"
-
-
-@dataclass(frozen=True)
-class Clip:
-    """One source motion in a database."""
-
-    id: str  # the source's file name without suffixes, e.g. '02_01'
-    source: str  # the file it was built from, as the build was given it
-    description: str  # from the CMU clip descriptions, '' when there is none
-    skeleton: int  # index into Database.skeletons and Database.profiles
-    frames: int
-    frame_offset: int  # its first row in the per-frame arrays
 
 
 class Database:
@@ -56,46 +42,23 @@ class Database:
     def __init__(self, path: Path, header: dict, arrays: dict[str, np.ndarray]):
         self.path = path
         try:
-            self.fps = float(header["fps"])
-            self.window_length = int(header["window_length"])
-            self.stride = int(header["stride"])
-            self.sources = list(header["sources"])
-            self.skeletons = [_skeleton(s) for s in header["skeletons"]]
-            self.profiles = [detect_profile(s, p["profile"]) for s, p in zip(self.skeletons, header["skeletons"])]
-            clips = header["clips"]
-            self.clips = [Clip(c["id"], c["source"], c["description"], c["skeleton"], c["frames"],
-                               c["frame_offset"]) for c in clips]
-            self._moving = [np.array(c["moving_joints"], int) for c in clips]
-            self._rotation_offset = [c["rotation_offset"] for c in clips]
-            self._translation_offset = [c["translation_offset"] for c in clips]
-            self.com, self.heading, self.limbs = arrays["com"], arrays["heading"], arrays["limbs"]
-            self._rotations, self._translations = arrays["rotations"], arrays["translations"]
-            self.window_clip, self.window_start = arrays["window_clip"], arrays["window_start"]
-            if tuple(header["limbs"]) != LIMBS:
-                raise ValueError(f"limbs {header['limbs']}, expected {list(LIMBS)}")
-            self._check_sizes()
-        except (KeyError, TypeError, ValueError, IndexError, ProfileError) as error:
-            raise DatabaseError(f"{path}: damaged database ({type(error).__name__}: {error})") from None
+            contents = decode(header, arrays)
+        except ValueError as error:
+            raise DatabaseError(f"{path}: damaged database ({error})") from None
+        self.fps, self.window_length, self.stride = contents.fps, contents.window_length, contents.stride
+        self.sources, self.skeletons, self.profiles = contents.sources, contents.skeletons, contents.profiles
+        self.clips = contents.clips
+        self._moving = contents.moving
+        self._rotation_offset, self._translation_offset = contents.rotation_offset, contents.translation_offset
+        arrays = contents.arrays
+        self.com, self.heading, self.limbs = arrays["com"], arrays["heading"], arrays["limbs"]
+        self._rotations, self._translations = arrays["rotations"], arrays["translations"]
+        self.window_clip, self.window_start = arrays["window_clip"], arrays["window_start"]
         self.n_windows = len(self.window_clip)
-        self.window_ids = [f"{self.clips[c].id}@{s}" for c, s in zip(self.window_clip.tolist(), self.window_start.tolist())]
+        self.window_ids = [f"{self.clips[c].id}@{start}"
+                           for c, start in zip(self.window_clip.tolist(), self.window_start.tolist())]
         self._window_of = {w: i for i, w in enumerate(self.window_ids)}
         self._clip_of = {c.id: i for i, c in enumerate(self.clips)}
-
-    def _check_sizes(self) -> None:
-        """Raise ValueError unless every array has the rows the clips say."""
-        frames = sum(c.frames for c in self.clips)
-        rotations = sum(c.frames * len(self.skeletons[c.skeleton]) for c in self.clips)
-        translations = sum(c.frames * len(m) for c, m in zip(self.clips, self._moving))
-        shapes = {"com": (self.com.shape, (frames, 3)), "heading": (self.heading.shape, (frames,)),
-                  "limbs": (self.limbs.shape, (frames, len(LIMBS), 3)),
-                  "rotations": (self._rotations.shape, (rotations, 4)),
-                  "translations": (self._translations.shape, (translations, 3)),
-                  "window_start": (self.window_start.shape, self.window_clip.shape)}
-        for name, (shape, expected) in shapes.items():
-            if shape != expected:
-                raise ValueError(f"{name} has shape {shape}, expected {expected}")
-        if len(self.window_clip) and not (0 <= self.window_clip.min() and self.window_clip.max() < len(self.clips)):
-            raise ValueError("windows refer to clips that do not exist")
 
     @classmethod
     def open(cls, path: str | Path) -> Database:
@@ -154,7 +117,10 @@ class Database:
         start, stop, _ = slice(start, stop).indices(n)
         first = self._rotation_offset[c]
         rotations = self._rotations[first:first + n * j].reshape(n, j, 4)[start:stop].astype(float)
-        rotations /= np.linalg.norm(rotations, axis=-1, keepdims=True)  # also undoes QUATERNION_SCALE
+        norms = np.linalg.norm(rotations, axis=-1, keepdims=True)
+        if not norms.all():
+            raise DatabaseError(f"{self.path}: damaged database (clip {clip.id!r} has zero rotations)")
+        rotations /= norms  # which also undoes QUATERNION_SCALE
         translations = np.repeat(skeleton.offsets[None], stop - start, axis=0)
         first = self._translation_offset[c]
         stored = self._translations[first:first + n * len(moving)].reshape(n, len(moving), 3)
@@ -176,21 +142,3 @@ class Database:
     def profile_of(self, w: int) -> SkeletonProfile:
         """The skeleton profile of window ``w``."""
         return self.profiles[self.clips[int(self.window_clip[w])].skeleton]
-
-
-def skeleton_json(skeleton: Skeleton, profile: SkeletonProfile) -> dict:
-    """The header form of a skeleton and its profile (floats kept exactly)."""
-    return {
-        "names": list(skeleton.names),
-        "parents": skeleton.parents.tolist(),
-        "offsets": skeleton.offsets.tolist(),
-        "channels": [list(c) for c in skeleton.channels],
-        "end_sites": {str(j): e.tolist() for j, e in skeleton.end_sites.items()},
-        "profile": profile.names(),
-    }
-
-
-def _skeleton(data: dict) -> Skeleton:
-    return Skeleton(tuple(data["names"]), np.array(data["parents"], int), np.array(data["offsets"], float),
-                    tuple(tuple(c) for c in data["channels"]),
-                    {int(j): np.array(e, float) for j, e in data["end_sites"].items()})

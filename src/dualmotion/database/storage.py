@@ -17,6 +17,7 @@ so a reader never sees half a database.
 from __future__ import annotations
 
 import json
+import math
 import os
 import struct
 from pathlib import Path
@@ -29,6 +30,8 @@ MAGIC = b"DMDB\r\n\x1a\n"
 FORMAT_VERSION = 1
 PREAMBLE = struct.Struct("<8sIQ")
 ALIGN = 64
+# Little-endian numbers: what databases hold (no objects, strings or other byte orders).
+NUMERIC = ("<f4", "<f8", "<i2", "<i4", "<i8", "|u1", "|i1")
 # A header beyond this is not one of ours (ours are well under a megabyte per thousand clips).
 MAX_HEADER_BYTES = 1 << 28
 
@@ -39,6 +42,7 @@ def write_dmdb(path: str | Path, header: dict, arrays: dict[str, np.ndarray]) ->
     >>> write_dmdb(tmp_path / "x.dmdb", {"fps": 30}, {"com": np.zeros((5, 3), np.float32)})  # doctest: +SKIP
     """
     path = Path(path)
+    arrays = {name: np.ascontiguousarray(a, a.dtype.newbyteorder("<")) for name, a in arrays.items()}
     layout, offset = {}, 0
     for name, array in arrays.items():
         layout[name] = {"dtype": array.dtype.str, "shape": list(array.shape), "offset": offset}
@@ -51,7 +55,7 @@ def write_dmdb(path: str | Path, header: dict, arrays: dict[str, np.ndarray]) ->
             out.write(PREAMBLE.pack(MAGIC, FORMAT_VERSION, len(text)) + text)
             for name, array in arrays.items():
                 out.seek(start + layout[name]["offset"])
-                out.write(np.ascontiguousarray(array).tobytes())
+                out.write(array.tobytes())
             out.truncate(start + offset)
             out.flush()
             os.fsync(out.fileno())
@@ -92,22 +96,44 @@ def read_dmdb(path: str | Path) -> tuple[dict, dict[str, np.ndarray]]:
     try:
         header = json.loads(text)
         start = _aligned(PREAMBLE.size + header_bytes)
-        expected = start + int(header["data_bytes"])
-        layout = header["arrays"]
-    except (ValueError, KeyError, TypeError) as error:
+        data_bytes, layout = _layout(header)
+    except (ValueError, UnicodeDecodeError) as error:
         raise DatabaseError(f"{path}: damaged header ({error})") from None
-    if size < expected:
-        raise DatabaseError(f"{path}: truncated ({size} bytes of {expected})")
+    if size < start + data_bytes:
+        raise DatabaseError(f"{path}: truncated ({size} bytes of {start + data_bytes})")
     if size == start:  # nothing to map: every array is empty
-        return header, {name: np.empty(spec["shape"], spec["dtype"]) for name, spec in layout.items()}
+        return header, {name: np.empty(shape, dtype) for name, (dtype, shape, _) in layout.items()}
     data = np.memmap(path, dtype=np.uint8, mode="r")
     arrays = {}
-    for name, spec in layout.items():
-        dtype, shape = np.dtype(spec["dtype"]), tuple(spec["shape"])
-        first = start + spec["offset"]
-        count = int(np.prod(shape)) * dtype.itemsize
-        arrays[name] = data[first:first + count].view(dtype).reshape(shape)
+    for name, (dtype, shape, offset) in layout.items():
+        first = start + offset
+        arrays[name] = data[first:first + math.prod(shape) * dtype.itemsize].view(dtype).reshape(shape)
     return header, arrays
+
+
+def _layout(header) -> tuple[int, dict[str, tuple[np.dtype, tuple[int, ...], int]]]:
+    """``data_bytes`` and name -> (dtype, shape, offset) of every array, checked to fit (else ValueError)."""
+    if not isinstance(header, dict) or not isinstance(header.get("arrays"), dict):
+        raise ValueError("no array layout")
+    data_bytes = header.get("data_bytes")
+    if not _count(data_bytes):
+        raise ValueError(f"data_bytes is {data_bytes!r}")
+    layout = {}
+    for name, spec in header["arrays"].items():
+        if not (isinstance(spec, dict) and spec.get("dtype") in NUMERIC and isinstance(spec.get("shape"), list)
+                and all(_count(n) for n in spec["shape"]) and _count(spec.get("offset"))
+                and spec["offset"] % ALIGN == 0):
+            raise ValueError(f"array {name!r} has a bad layout {spec!r}")
+        dtype, shape = np.dtype(spec["dtype"]), tuple(spec["shape"])
+        if spec["offset"] + math.prod(shape) * dtype.itemsize > data_bytes:
+            raise ValueError(f"array {name!r} runs past the data")
+        layout[name] = dtype, shape, spec["offset"]
+    return data_bytes, layout
+
+
+def _count(value) -> bool:
+    """True for a JSON whole number of at least 0."""
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
 
 
 def _aligned(n: int) -> int:

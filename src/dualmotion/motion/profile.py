@@ -153,7 +153,8 @@ def detect_profile(skeleton: Skeleton, mapping: dict[str, str] | None = None) ->
         _walk_up(skeleton, roles, f"{side}_ankle", [f"{side}_knee", f"{side}_hip"])
         toe, ankle = f"{side}_toe", f"{side}_ankle"
         if toe not in roles and ankle in roles:
-            found = _topmost(skeleton, NAME_PATTERNS["toe"], side, skeleton.descendants(roles[ankle])[1:], toe, problems)
+            below = skeleton.descendants(roles[ankle])[1:]
+            found = _topmost(skeleton, NAME_PATTERNS["toe"], side, below, toe, problems)
             if found is not None:
                 roles[toe] = found
     if "root" not in roles and {"left_hip", "right_hip", "head"} <= roles.keys():
@@ -266,6 +267,7 @@ def _check(profile: SkeletonProfile) -> None:
     limbs = {limb: set(profile.chain(limb)) for limb in LIMB_CHAIN_STARTS}
     for a, b in (("head", "left_hand"), ("head", "right_hand"), ("left_hand", "right_hand")):
         if limbs[a] & limbs[b]:
-            problems.append(f"the {a} and {b} chains overlap (at {', '.join(s.names[j] for j in sorted(limbs[a] & limbs[b]))})")
+            shared = ", ".join(s.names[j] for j in sorted(limbs[a] & limbs[b]))
+            problems.append(f"the {a} and {b} chains overlap (at {shared})")
     if problems:
         raise ProfileError(f"inconsistent profile: {'; '.join(problems)}")
