@@ -97,10 +97,6 @@ def restored(path: Path, head: bytes):
             stream.write(head)
 
 
-@pytest.mark.xfail(strict=True, reason="read_dmdb and Database trust the header's types and numbers: a damaged "
-                                       "array dtype/shape/offset, clip frame_offset or moving_joints, skeleton parent, "
-                                       "profile or fps escapes as ValueError, TypeError, IndexError, OverflowError or "
-                                       "KeyError (about 20 distinct places); the header needs validating on open")
 @settings(max_examples=150, derandomize=True, database=None, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(data=st.data())
