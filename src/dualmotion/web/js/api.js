@@ -52,12 +52,6 @@ const get = (path, options) => request('GET', path, undefined, options);
 
 export const info = () => get('/api/info');
 
-export function windowMotion(window, placement) {
-  const [x, , z] = placement.translation;
-  const query = new URLSearchParams({ x, z, yaw: placement.yaw });
-  return get(`/api/windows/${encodeURIComponent(window)}/motion?${query}`);
-}
-
 export const queryGlobal = ({ points, camera, partial, signal }) =>
   post('/api/query/global', { points, camera, space: 'ground', k: 5, partial }, { signal });
 

@@ -16,7 +16,7 @@ export const defaultGlobalCamera = () => ({ target: [0, 0.5, 1], distance: 7.5, 
 
 const clamp = (x, lo, hi) => Math.min(hi, Math.max(lo, x));
 
-export function globalEye(cam) {
+function globalEye(cam) {
   const c = Math.cos(cam.elevation);
   return [
     cam.target[0] + cam.distance * c * Math.sin(cam.azimuth),

@@ -16,7 +16,7 @@ import { bodyFrame } from './local_camera.js';
 const COLOR = 0xd9480f;
 
 /** World positions of a limb's end over the motion (body-frame path moved by each frame's body frame). */
-export function worldLimbPath(motion, limb) {
+function worldLimbPath(motion, limb) {
   return motion.limbs[limb].map((p, f) => new THREE.Vector3().fromArray(p).applyMatrix4(bodyFrame(motion.com[f], motion.heading[f])));
 }
 

@@ -10,7 +10,7 @@
 
 import * as THREE from 'three';
 
-export const BACKGROUND = 0xf3f4f7;
+const BACKGROUND = 0xf3f4f7;
 const FOV = 50; // degrees, vertical (horizontal on portrait screens)
 
 // The ground grid is drawn by a shader on one large plane rather than as

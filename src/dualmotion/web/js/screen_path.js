@@ -12,7 +12,7 @@ import * as THREE from 'three';
 const EPSILON = 1e-6;
 
 /** Pixel of a world point under a camera (null behind the eye). */
-export function projectPoint(camera, p) {
+function projectPoint(camera, p) {
   const m = camera.view_projection;
   const x = m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12];
   const y = m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13];
@@ -22,7 +22,7 @@ export function projectPoint(camera, p) {
 }
 
 /** Where the ray through a pixel meets the ground y = 0 (null above the horizon). */
-export function groundPoint(camera, inverse, [px, py]) {
+function groundPoint(camera, inverse, [px, py]) {
   const nx = (2 * px) / camera.width - 1;
   const ny = 1 - (2 * py) / camera.height;
   const near = new THREE.Vector3(nx, ny, -1).applyMatrix4(inverse);
@@ -34,7 +34,7 @@ export function groundPoint(camera, inverse, [px, py]) {
   return [near.x + t * (far.x - near.x), 0, near.z + t * (far.z - near.z)];
 }
 
-export function sameCamera(a, b) {
+function sameCamera(a, b) {
   if (!a || !b || a.width !== b.width || a.height !== b.height) return false;
   const scale = Math.max(...a.view_projection.map(Math.abs), 1);
   return a.view_projection.every((v, i) => Math.abs(v - b.view_projection[i]) <= 1e-6 * scale);

@@ -21,7 +21,7 @@ const sphere = new THREE.SphereGeometry(1, 14, 10);
 const distance = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 
 /** Indices of joints whose bone to their parent keeps its length (within 1 cm). */
-export function rigidBones(motion) {
+function rigidBones(motion) {
   const { parents, positions } = motion;
   const bones = [];
   for (let j = 0; j < parents.length; j++) {

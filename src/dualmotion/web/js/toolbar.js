@@ -37,7 +37,7 @@ function shortcut(e, actions) {
   else if (key === 'l') run = () => actions.stage('local');
   else if (TOOL_KEYS[key]) run = () => actions.tool(TOOL_KEYS[key]);
   else if (LIMB_KEYS[key]) run = () => actions.limb(LIMB_KEYS[key]);
-  else if (key === ' ' && e.target.tagName !== 'BUTTON') run = actions.togglePlay;
+  else if (key === ' ' && !['BUTTON', 'INPUT'].includes(e.target.tagName)) run = actions.togglePlay;
   if (!run) return;
   e.preventDefault();
   run();
