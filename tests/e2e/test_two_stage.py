@@ -90,8 +90,13 @@ def test_the_left_hand_drawn_in_the_local_stage_is_grafted_onto_the_body(session
 
     saved = design(server, page)["state"]
     assert saved["limbs"]["left_hand"]["window"] == second and saved["stage"] == "local"
-    # The local camera the server got is in the body frame, as the page rendered it.
-    assert saved["limbs"]["left_hand"]["camera"]["view_projection"] == pytest.approx(s["camera"]["view_projection"])
+    # The local camera the server got is in the body frame, as the page rendered it: the chosen
+    # window's body-frame hand path, projected with it, is the shadow the page drew.
+    local = saved["limbs"]["left_hand"]
+    assert local["camera"]["view_projection"] == pytest.approx(s["camera"]["view_projection"])
+    hand = server.get(f"api/windows/{second}/motion").json()["limbs"]["left_hand"]
+    polyline = next(m["polyline"] for m in local["matches"] if m["window"] == second)
+    assert max(distance_to(polyline, p) for p in project(local["camera"], hand)) < 1.5
     composite = parse_bvh(server.get(f"api/designs/{state(page)['design']}/export.bvh").text)
     donor = parse_bvh(server.post("api/export", {"global": {"window": second}, "limbs": {}}).text)
     body = parse_bvh(server.post("api/export", {"global": {"window": facts["body_window"]}, "limbs": {}}).text)

@@ -445,6 +445,7 @@ function hintText() {
   const c = context();
   if (record(c)) return '';
   if (c.kind === 'global') return 'Draw where the character should go';
+  if (!motion) return 'Choose Path and draw where the character should go first';
   if (c.kind === 'local') return `Draw how the ${LIMB_NAMES[c.limb]} should move around the body`;
   return `Draw the ${LIMB_NAMES[c.limb]}'s path on the moving character`;
 }
