@@ -60,9 +60,10 @@ def window() -> str:
 
 
 def step_state(window: str, n: int) -> dict:
-    """The n-th edit's state: its number is in the stroke and the placement, so each edit is recognisable."""
+    """The n-th edit's state: its number is in the stroke, the placement and the view, so each edit is recognisable."""
     return {"stage": "global", "global": {"window": window, "placement": {"translation": [n / 100, 0, 0], "yaw": 0},
-                                          "stroke": [[n, n], [n + 1, n]], "camera": CAMERA}}
+                                          "stroke": [[n, n], [n + 1, n]], "camera": CAMERA},
+            "camera_state": {"edit": n}}
 
 
 def test_sigkill_in_a_burst_of_edits_loses_no_acknowledged_edit(tmp_path, window):
@@ -109,21 +110,19 @@ def test_sigkill_in_a_burst_of_edits_loses_no_acknowledged_edit(tmp_path, window
 
     with server(designs) as (_, url):
         got = httpx.get(f"{url}/api/designs/{design['id']}", timeout=30).json()
-        _, last_revision, last_edit = acked[-1]
+        last_revision = acked[-1][1]
         # The edit in flight may have committed without its answer arriving; nothing later can exist.
         assert got["revision"] in (last_revision, last_revision + 1)
-        in_flight = got["revision"] == last_revision + 1
-        steps = [n for kind, _, n in acked if kind == "step"]
-        cameras = [n for kind, _, n in acked if kind == "camera"]
-        flight_kind, flight_edit = sent[-1]
-        if in_flight and flight_kind == "step":
-            steps.append(flight_edit)
-        if in_flight and flight_kind == "camera":
-            cameras.append(flight_edit)
-        assert got["state"]["camera_state"] == ({"edit": cameras[-1]} if cameras else {})
-        # Walk the undo history back: every acknowledged step is there, in order.
-        for n in reversed(steps):
+        committed = list(acked)
+        if got["revision"] == last_revision + 1:  # the edit in flight reached the disk
+            kind, n = sent[-1]
+            committed.append((kind, got["revision"], n))
+        # A step carries the page's view as a camera move does, so the view is the last edit's.
+        view = {"edit": committed[-1][2]}
+        # Walk the undo history back: every acknowledged step is there, in order, under the latest view.
+        for n in reversed([n for kind, _, n in committed if kind == "step"]):
             assert got["state"]["global"]["stroke"] == [[n, n], [n + 1, n]], n
+            assert got["state"]["camera_state"] == view
             got = httpx.post(f"{url}/api/designs/{design['id']}/undo", timeout=30).json()
         assert got["state"]["global"] is None and not got["can_undo"]
     assert not list(tmp_path.glob("*.corrupt-*"))
