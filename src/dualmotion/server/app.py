@@ -7,15 +7,16 @@
 
 from __future__ import annotations
 
+import sqlite3
 from contextlib import asynccontextmanager
 from pathlib import Path
-from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 
 from dualmotion import __version__
+from dualmotion.database import Database
 from dualmotion.errors import DualMotionError
 from dualmotion.server import design_routes, engine_routes
 from dualmotion.server.designs import DesignStore, NoSuchStep, StaleRevision, UnknownDesign
@@ -31,7 +32,7 @@ ERROR_RESPONSES = {"4XX": {"description": "The request was wrong: a readable mes
                                     "properties": {"detail": {"type": "string"}}}}}}}
 
 
-def create_app(db: Any, designs_path: str | Path) -> FastAPI:
+def create_app(db: Database, designs_path: str | Path) -> FastAPI:
     """The app serving ``db`` (a loaded motion database) and the designs stored at ``designs_path``."""
     check_three()
     store = DesignStore.open(designs_path)
@@ -48,6 +49,7 @@ def create_app(db: Any, designs_path: str | Path) -> FastAPI:
     app.add_middleware(BodyLimit)
     app.add_exception_handler(DualMotionError, _input_error)
     app.add_exception_handler(RequestValidationError, _invalid_request)
+    app.add_exception_handler(sqlite3.Error, _store_failure)
     app.include_router(engine_routes.router)
     app.include_router(design_routes.router)
     app.mount("/", serve_page)
@@ -56,6 +58,11 @@ def create_app(db: Any, designs_path: str | Path) -> FastAPI:
 
 def _input_error(request: Request, error: DualMotionError) -> JSONResponse:
     return JSONResponse({"detail": str(error)}, status_code=STATUS.get(type(error), 422))
+
+
+def _store_failure(request: Request, error: sqlite3.Error) -> JSONResponse:
+    # The edit was rolled back: the page keeps its state and may retry.
+    return JSONResponse({"detail": f"the designs database could not save this: {error}"}, status_code=503)
 
 
 def _invalid_request(request: Request, error: RequestValidationError) -> JSONResponse:

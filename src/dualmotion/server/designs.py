@@ -236,10 +236,12 @@ class DesignStore:
             self._db.execute("BEGIN IMMEDIATE")
             try:
                 yield
+                self._db.execute("COMMIT")
             except BaseException:
-                self._db.execute("ROLLBACK")
+                # Also after a failed COMMIT (disk full): the next edit must start clean.
+                if self._db.in_transaction:
+                    self._db.execute("ROLLBACK")
                 raise
-            self._db.execute("COMMIT")
 
     def _current(self, design: int, base_revision: int | None = None) -> tuple[int, int]:
         row = self._db.execute("SELECT revision, cursor FROM designs WHERE id = ?", (design,)).fetchone()
