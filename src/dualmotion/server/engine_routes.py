@@ -8,15 +8,16 @@ query that takes a while never blocks the event loop, and other requests
 
 from __future__ import annotations
 
-import importlib
 import re
+from collections.abc import Callable
 from time import perf_counter
-from typing import Annotated, Any
+from typing import Annotated
 
 import numpy as np
 from fastapi import APIRouter, Depends, HTTPException, Query, Request, UploadFile
 from fastapi.responses import Response
 
+from dualmotion import sketch
 from dualmotion.compose import Design, compose, place
 from dualmotion.database import LIMBS, Database
 from dualmotion.errors import DatabaseError
@@ -26,16 +27,9 @@ from dualmotion.motion.profile import detect_profile
 from dualmotion.server import models
 from dualmotion.server.display import display_response
 from dualmotion.server.reference import read_reference
+from dualmotion.sketch import Camera, Match
 
 router = APIRouter(prefix="/api")
-
-
-def _engine(module: str) -> Any:
-    # Until every layer has landed, an endpoint whose layer is missing says so.
-    try:
-        return importlib.import_module(module)
-    except ImportError as error:
-        raise HTTPException(503, f"{module} is not built yet ({error})") from None
 
 
 def database(request: Request) -> Database:
@@ -63,12 +57,12 @@ def info(db: Db) -> dict:
             "limbs": list(LIMBS)}
 
 
-def _camera(camera: models.Camera) -> Any:
-    sketch = _engine("dualmotion.sketch")
-    return sketch.Camera.from_matrix(camera.view_projection, camera.width, camera.height)
+def _camera(camera: models.Camera) -> Camera:
+    return Camera.from_matrix(camera.view_projection, camera.width, camera.height)
 
 
-def _timed(search, *args, **kwargs) -> dict:
+def _timed(search: Callable[..., list[Match]], *args, **kwargs) -> dict:
+    """``{"matches", "elapsed_ms"}`` of one search; the time is the search's own, without HTTP."""
     start = perf_counter()
     matches = search(*args, **kwargs)
     return {"matches": [m.to_json() for m in matches], "elapsed_ms": (perf_counter() - start) * 1000}
@@ -77,7 +71,6 @@ def _timed(search, *args, **kwargs) -> dict:
 @router.post("/query/global", response_model=models.QueryResult)
 def query_global(body: models.GlobalQuery, db: Db) -> dict:
     """Top-k body windows for a stroke of the centre of mass on the ground."""
-    sketch = _engine("dualmotion.sketch")
     return _timed(sketch.query_global, db, np.asarray(body.points), _camera(body.camera),
                   space=body.space, k=body.k, partial=body.partial)
 
@@ -85,7 +78,6 @@ def query_global(body: models.GlobalQuery, db: Db) -> dict:
 @router.post("/query/local", response_model=models.QueryResult)
 def query_local(body: models.LocalQuery, db: Db) -> dict:
     """Top-k limb windows for a stroke drawn in the body frame."""
-    sketch = _engine("dualmotion.sketch")
     return _timed(sketch.query_local, db, body.limb, np.asarray(body.points), _camera(body.camera),
                   k=body.k, partial=body.partial)
 
@@ -93,7 +85,6 @@ def query_local(body: models.LocalQuery, db: Db) -> dict:
 @router.post("/query/one-stage-limb", response_model=models.QueryResult)
 def query_one_stage_limb(body: models.OneStageLimbQuery, db: Db) -> dict:
     """The paper's one-stage baseline: a limb's world path on the placed character, in the global view."""
-    sketch = _engine("dualmotion.sketch")
     return _timed(sketch.query_one_stage_limb, db, body.limb, np.asarray(body.points), _camera(body.camera),
                   body.placement.model_dump(), k=body.k, partial=body.partial)
 

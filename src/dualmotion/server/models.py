@@ -14,10 +14,9 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue
 
 from dualmotion.database import LIMBS
+from dualmotion.sketch.retrieve import FAR_PIXELS
+from dualmotion.sketch.stroke import MAX_STROKE_POINTS
 
-# A stroke of a few seconds at a pointer's 60-240 Hz is a few hundred points; the
-# bound leaves room for slow, careful strokes while keeping requests small.
-MAX_STROKE_POINTS = 10_000
 MAX_MATCHES = 50
 # The page's own view state (orbit target, distances, ...): small by nature.
 MAX_CAMERA_STATE_BYTES = 16_384
@@ -27,7 +26,8 @@ Space = Literal["screen", "ground"]
 Mode = Literal["two-stage", "one-stage"]
 Stage = Literal["global", "local"]
 
-Pixel = Annotated[float, Field(allow_inf_nan=False, ge=-1e6, le=1e6)]
+# Shadow polylines are clipped to FAR_PIXELS, so what a query returns can be stored again.
+Pixel = Annotated[float, Field(allow_inf_nan=False, ge=-FAR_PIXELS, le=FAR_PIXELS)]
 Metres = Annotated[float, Field(allow_inf_nan=False, ge=-1e4, le=1e4)]
 Point = tuple[Pixel, Pixel]
 Stroke = Annotated[list[Point], Field(max_length=MAX_STROKE_POINTS)]
