@@ -168,6 +168,11 @@ def test_a_reload_brings_the_design_back_exactly(session):
         assert after[key] == before[key], key
     assert after["camera"]["view_projection"] == pytest.approx(before["camera"]["view_projection"])
     assert page.url.endswith(f"?design={before['design']}")
+    # Without the URL, this browser's last design (localStorage) comes back too.
+    page.goto(page.url.split("?")[0])
+    page.wait_for_function("() => !!window.dualmotion")
+    again = wait_for(page, "s.chosen.limbs.left_hand !== undefined && s.shadows === 5")
+    assert again["design"] == before["design"] and again["chosen"] == before["chosen"]
 
 
 def test_undo_and_redo_walk_every_step_on_the_server(session, server):
