@@ -70,3 +70,17 @@ def test_diagonal_coupling_bounds_it_from_above():
     for _ in range(50):
         p, q = rng.normal(size=(2, 20, 2))
         assert frechet(p, q) <= np.linalg.norm(p - q, axis=1).max() + 1e-12
+
+
+def test_limit_on_long_similar_curves():
+    """Near-identical curves, where only a band along the diagonal lies within the limit."""
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        p = np.cumsum(rng.normal(size=(64, 2)), axis=0)
+        q = p + rng.normal(0, 0.1, p.shape)
+        for partial in (False, True):
+            exact = frechet_squared(p, q, np.inf, partial)
+            assert exact == pytest.approx(frechet_reference(p, q, partial) ** 2, rel=1e-12)
+            for scale in (0.5, 0.999, 1.0, 1.001, 4.0):
+                expected = exact if exact <= exact * scale else np.inf
+                assert frechet_squared(p, q, exact * scale, partial) == expected

@@ -15,7 +15,7 @@ from dualmotion.database import LIMBS, Database
 from dualmotion.errors import CameraError, CompositionError, DatabaseError, StrokeError
 from dualmotion.motion.mass import centre_of_mass
 from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
-from dualmotion.sketch.index import global_paths, ground_paths
+from dualmotion.sketch.index import global_candidates, ground_candidates
 
 CAMERA = Orbit((0.0, 0.0, 0.0), 0.6, 0.7, 7.0).camera(1280, 800)
 LOCAL = local_camera(2.5, 0.4, 0.3, 800, 600)
@@ -41,7 +41,7 @@ def drawn(path_xz: np.ndarray, camera: Camera, yaw: float = 0.0, at=(0.0, 0.0)) 
 @pytest.mark.parametrize("partial", [False, True])
 def test_a_window_drawn_exactly_comes_back_first(db, window, space, partial):
     w = db.window_index(window)
-    points = drawn(global_paths(db).points[w].astype(float), CAMERA, at=(0.4, -0.3))
+    points = drawn(db.global_trajectories()[w].astype(float), CAMERA, at=(0.4, -0.3))
     matches = query_global(db, points, CAMERA, space=space, partial=partial)
     assert matches[0].window == window
     assert matches[0].distance < (1e-6 if space == "ground" else 1e-6 * 1280)
@@ -53,7 +53,7 @@ def test_a_window_drawn_exactly_comes_back_first(db, window, space, partial):
 @pytest.mark.parametrize("window", WINDOWS)
 def test_ground_space_turns_a_window_to_a_stroke_in_any_direction(db, window):
     w = db.window_index(window)
-    points = drawn(global_paths(db).points[w].astype(float), CAMERA, yaw=2.2, at=(1.0, 0.5))
+    points = drawn(db.global_trajectories()[w].astype(float), CAMERA, yaw=2.2, at=(1.0, 0.5))
     match = query_global(db, points, CAMERA, space="ground")[0]
     assert match.window == window and match.distance < 1e-5
     assert match.placement["yaw"] == pytest.approx(2.2, abs=1e-5)
@@ -67,7 +67,7 @@ def test_ground_space_turns_a_window_to_a_stroke_in_any_direction(db, window):
 def test_placement_means_what_composition_does(db):
     """Placing the window motion as the match says puts its centre of mass under its shadow."""
     w = db.window_index("14_06@180")
-    points = drawn(global_paths(db).points[w].astype(float), CAMERA, yaw=-1.0, at=(-0.5, 1.0))
+    points = drawn(db.global_trajectories()[w].astype(float), CAMERA, yaw=-1.0, at=(-0.5, 1.0))
     match = query_global(db, points, CAMERA, space="ground")[0]
     placed = place(db.window_motion(w), match.placement)
     com = centre_of_mass(placed.global_positions(), db.profile_of(w))
@@ -78,7 +78,7 @@ def test_placement_means_what_composition_does(db):
 
 def test_a_partial_stroke_finds_the_window_it_begins(db):
     w = db.window_index("14_06@180")
-    path = global_paths(db).points[w].astype(float)
+    path = db.global_trajectories()[w].astype(float)
     points = drawn(path[:60], CAMERA, at=(0.2, 0.2))
     partial = query_global(db, points, CAMERA, space="ground", partial=True, k=10)
     full = query_global(db, points, CAMERA, space="ground", k=10)
@@ -116,7 +116,7 @@ def test_one_stage_finds_a_limb_drawn_on_the_placed_character(db):
 
 def test_matches_as_json(db):
     w = db.window_index("01_01@0")
-    points = drawn(global_paths(db).points[w].astype(float), CAMERA)
+    points = drawn(db.global_trajectories()[w].astype(float), CAMERA)
     data = json.loads(json.dumps([m.to_json() for m in query_global(db, points, CAMERA, k=3)]))
     assert len(data) == 3
     first = data[0]
@@ -132,8 +132,8 @@ def test_k_larger_than_the_database_gives_every_window(db):
 
 
 def test_the_index_is_kept_per_database(db):
-    assert global_paths(db) is global_paths(db)
-    assert ground_paths(db) is ground_paths(db)
+    assert global_candidates(db) is global_candidates(db)
+    assert ground_candidates(db) is ground_candidates(db)
 
 
 @pytest.mark.parametrize("call, error, message", [

@@ -15,10 +15,9 @@ from scipy.spatial.transform import Rotation
 
 from dualmotion.database import LIMBS, Database
 from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
-from dualmotion.sketch.bounds import projected_bounds
 from dualmotion.sketch.frechet import frechet, frechet_reference
-from dualmotion.sketch.index import global_paths, ground_paths, limb_paths
-from dualmotion.sketch.search import top_k
+from dualmotion.sketch.candidates import path_length
+from dualmotion.sketch.index import ground_candidates
 from dualmotion.sketch.stroke import clean_stroke, resample
 from dualmotion.sketch.turn import heading_of, prefix_heading
 
@@ -55,16 +54,15 @@ def brute_global(db, points_px, camera, space, partial, turn=True) -> np.ndarray
     stroke_px = clean_stroke(points_px)
     start = camera.unproject_to_ground(stroke_px[:1])[0]
     if space == "screen":
-        curves = projected_curves(on_ground(global_paths(db).points.astype(float)) + start, camera)
+        curves = projected_curves(on_ground(db.global_trajectories().astype(float)) + start, camera)
         return distances_to(resample(stroke_px, N), curves, partial)
     stroke = resample(camera.unproject_to_ground(stroke_px)[:, [0, 2]], N)
-    ground = ground_paths(db)
-    curves = ground.curves.astype(float)
+    ground = ground_candidates(db)
+    curves = ground.points[ground.row_of].astype(float)  # the index's float32 curves, in database order
     yaws = np.zeros(len(curves))
     if turn:
-        reach = np.linalg.norm(np.diff(stroke, axis=0), axis=1).sum()
-        own = ([prefix_heading(c, length, reach) for c, length in zip(curves, ground.lengths)] if partial
-               else ground.headings)
+        reach = path_length(stroke) if partial else np.inf
+        own = [prefix_heading(c, path_length(c), reach) for c in curves]
         yaws = heading_of(stroke - stroke[0], N - 1) - np.asarray(own)
     turned = Rotation.from_rotvec(np.outer(np.repeat(yaws, N), [0, 1, 0])).apply(on_ground(curves).reshape(-1, 3))
     placed = turned.reshape(-1, N, 3)[..., [0, 2]] + stroke[0]
@@ -117,7 +115,7 @@ def global_view(rng) -> Camera:
 def drawn_global(db, rng, camera) -> np.ndarray:
     """A real window's centre-of-mass path, started at the view's target, as a hand would draw it."""
     w = rng.integers(db.n_windows)
-    path = on_ground(global_paths(db).points[w].astype(float)) + camera_target(camera)
+    path = on_ground(db.global_trajectories()[w].astype(float)) + camera_target(camera)
     pixels, _ = camera.project(path)
     return pixels + smooth_noise(rng, len(pixels), rng.uniform(1, 8))
 
@@ -185,24 +183,36 @@ def test_close_camera_with_windows_behind_the_eye(db):
     assert_same(query_global(db, points, camera, k=20), distances, 20)
 
 
+class Copies:
+    """A stand-in database holding each of 30 random paths three times (windows w, w + 30, w + 60)."""
+
+    def __init__(self, seed):
+        base = np.cumsum(np.random.default_rng(seed).normal(0, 0.1, (30, 100, 2)), axis=1).astype(np.float32)
+        self.paths = np.concatenate([base, base, base])
+        self.n_windows = len(self.paths)
+        self.window_ids = [f"c{w}@0" for w in range(self.n_windows)]
+        self.window_clip = np.arange(self.n_windows)
+        self.window_start = np.zeros(self.n_windows, int)
+        self.clips = [type("Clip", (), {"id": f"c{w}"}) for w in range(self.n_windows)]
+
+    def global_trajectories(self):
+        return self.paths
+
+
 def test_ties_go_to_the_earlier_window():
-    rng = np.random.default_rng(5)
-    base = np.cumsum(rng.normal(0, 0.1, (30, 100, 2)), axis=1).astype(np.float32)
-    points = np.ascontiguousarray(np.concatenate([base, base, base[:7]]))  # windows w, w + 30, w + 60 equal
-    boxes = np.hstack([np.insert(points.min(axis=1), 1, 0, axis=1), np.insert(points.max(axis=1), 1, 0, axis=1)])
     camera = Camera.look_at([0, 6, 6], [0, 0, 0], [0, 1, 0], 50, 800, 600)
-    m = np.ascontiguousarray(camera.view_projection)
-    for seed in range(20):
-        stroke = resample(random_stroke(np.random.default_rng(seed), camera), N)
+    copies = Copies(5)
+    rng = np.random.default_rng(6)
+    for _ in range(10):
+        points = random_stroke(rng, camera)
         for partial in (False, True):
-            bounds = projected_bounds(points, boxes, m, 800.0, 600.0, stroke, partial)
-            for k in (1, 4, 9, 67, 100):
-                found, distances = top_k(points, True, m, 800.0, 600.0, np.zeros(1), np.zeros(1), stroke,
-                                         bounds, k, partial)
-                curves = projected_curves(on_ground(points.astype(float)), camera)
-                expected, expected_d = best_k(distances_to(stroke, curves, partial), k)
-                assert found.tolist() == expected
-                assert np.allclose(distances, expected_d, rtol=1e-9, atol=0)
+            for space in ("screen", "ground"):
+                for k in (1, 4, 9, 67, 100):
+                    matches = query_global(copies, points, camera, space=space, k=k, partial=partial)
+                    windows, expected = best_k(brute_global(copies, points, camera, space, partial), k)
+                    assert [m.window for m in matches] == [copies.window_ids[w] for w in windows]
+                    assert np.allclose([m.distance for m in matches], expected, rtol=1e-9, atol=0)
+                    assert len({m.window for m in matches}) == len(matches)
 
 
 def test_kernel_distances_are_the_papers_recurrence(db):
@@ -213,6 +223,6 @@ def test_kernel_distances_are_the_papers_recurrence(db):
     start = camera.unproject_to_ground(stroke_px[:1])[0]
     matches = query_global(db, points, camera, k=3)
     for m in matches:
-        path = on_ground(global_paths(db).points[db.window_index(m.window)].astype(float)) + start
+        path = on_ground(db.global_trajectories()[db.window_index(m.window)].astype(float)) + start
         curve = resample(camera.project(path)[0], N)
         assert frechet_reference(resample(stroke_px, N), curve) == pytest.approx(m.distance, rel=1e-12)

@@ -1,24 +1,33 @@
-"""Cheap lower bounds on each window's Fréchet distance, so the search can skip most windows.
+"""Cheap lower bounds on a window's (or a whole leaf's) Fréchet distance to the stroke.
 
-Every bound is squared (like the kernel's distances) and rests on what any
+Every bound is squared, like the kernel's distances, and rests on what any
 coupling must pair:
 
 - the first points (both modes);
 - every stroke point with some trajectory point, so the stroke's extreme
-  points cannot stick out of the trajectory's bounding box by more than the
-  distance (both modes: a prefix lies inside the whole box);
+  points cannot stick out of the trajectory's box by more than the distance
+  (both modes: a prefix lies inside the whole box);
 - the last points, and every trajectory point with some stroke point, the
   box read the other way round (full mode only: in partial mode the stroke
   ends anywhere along the trajectory);
-- for a partial stroke on the ground, turned per candidate, the stroke's
-  farthest point from its start against the candidate's farthest (a bound
-  that no turn changes).
+- for a partial stroke on the ground, each candidate turned its own way, the
+  stroke's farthest point from its start against the candidate's farthest
+  (which no turn changes), and for single windows the stroke side of the box
+  once the window's turn is known (:func:`turned_prefix_bound`).
 
-In pixels the trajectory's box is the box of its 3-D bounding box's eight
-corners on the canvas: a perspective view maps the 3-D box, when wholly in
-front of the eye, onto a convex region holding the projected trajectory.
-Windows with their first or last point behind the eye get ``inf``: they are
-never candidates.
+Features are ``(low, high)`` intervals (see :mod:`dualmotion.sketch.index`):
+
+- projected (pixels): pairs 0-2 first point x, y, z; 3-5 last point;
+  6-8 the path's box. A box is drawn as the canvas box of its eight
+  corners: a perspective view maps a 3-D box wholly in front of the eye onto
+  a convex region holding everything inside it. A box wholly behind the eye
+  means no candidate (``inf``); partly behind, no bound from it.
+- ground (metres, relative to the start): pairs 0-1 last point x, z turned
+  to heading 0; 2-3 last point as recorded; 4-7 box x0, z0, x1, z1 turned;
+  8-11 box as recorded; 12 distance of the farthest point.
+
+Query vectors: projected ``[matrix (16, row-major), width, height]``; ground
+``[start x, start z, stroke heading, reach, turn]``.
 """
 
 from __future__ import annotations
@@ -26,132 +35,145 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from dualmotion.sketch.camera import project_point
-from dualmotion.sketch.candidates import point3
-from dualmotion.sketch.turn import heading_of, prefix_heading, turn_ground, wrap
+from dualmotion.sketch.candidates import path_length
+from dualmotion.sketch.turn import heading_of, prefix_heading, turn_ground
 
 # Bounds computed along another arithmetic path than the distance (box
-# corners, a rotated frame) may overshoot it by rounding; shrinking them by
+# corners, a turned frame) may overshoot it by rounding; shrinking them by
 # this much of the stroke's scale keeps them bounds.
 SLACK = 1e-9
-# Rough serial cost of one window's bound (ten projections; a prefix direction), for choosing threads.
-PROJECTED_NS = 40.0
-GROUND_NS = 150.0
 
 
 @njit(cache=True)
-def box_of(curve: np.ndarray) -> tuple[float, float, float, float]:
-    """``(x_min, y_min, x_max, y_max)`` of ``curve (n, 2)``."""
-    x0, y0, x1, y1 = curve[0, 0], curve[0, 1], curve[0, 0], curve[0, 1]
-    for i in range(1, curve.shape[0]):
-        x0, x1 = min(x0, curve[i, 0]), max(x1, curve[i, 0])
-        y0, y1 = min(y0, curve[i, 1]), max(y1, curve[i, 1])
-    return x0, y0, x1, y1
+def summarise(stroke, project, query):
+    """What the bounds need of the stroke:
+    ``[first x, y, last x, y, box x0, y0, x1, y1, radius, slack, reach, length]``.
 
-
-@njit(cache=True)
-def box_gap(stroke_box, x0, y0, x1, y1, both: bool) -> float:
-    """How far the stroke's box sticks out of box ``(x0, y0, x1, y1)`` (and, with ``both``, the reverse)."""
-    sx0, sy0, sx1, sy1 = stroke_box
-    gap = max(0.0, max(max(sx1 - x1, x0 - sx0), max(sy1 - y1, y0 - sy0)))
-    if both:
-        gap = max(gap, max(max(x1 - sx1, sx0 - x0), max(y1 - sy1, sy0 - y0)))
-    return gap
-
-
-@njit(cache=True)
-def _shrink(bound_squared: float, slack: float) -> float:
-    root = math.sqrt(bound_squared) - slack
-    return root * root if root > 0 else 0.0
-
-
-@njit(cache=True)
-def _scale(curve: np.ndarray) -> float:
-    return SLACK * (1.0 + np.abs(curve).max())
-
-
-@njit(parallel=True, cache=True)
-def projected_bounds(points, boxes, matrix, width, height, stroke, partial):
-    """Squared lower bounds ``(W,)`` for candidates ``points`` projected through ``matrix``.
-
-    ``boxes (W, 6)`` holds each candidate's 3-D box ``(min xyz, max xyz)``;
-    ``stroke (n, 2)`` is the resampled stroke in pixels.
+    On the ground the stroke is taken relative to its start and, when
+    candidates turn, turned to heading 0 like their turned features.
     """
-    n_windows, last = points.shape[0], points.shape[1] - 1
     n = stroke.shape[0]
-    stroke_box = box_of(stroke)
-    slack = _scale(stroke)
-    bounds = np.empty(n_windows)
-    for w in prange(n_windows):
-        x, y, z = point3(points, w, 0)
-        fx, fy, fw = project_point(matrix, width, height, x, y, z)
-        x, y, z = point3(points, w, last)
-        lx, ly, lw = project_point(matrix, width, height, x, y, z)
-        if fw <= 0 or lw <= 0:
-            bounds[w] = np.inf
-            continue
-        bound = (stroke[0, 0] - fx) ** 2 + (stroke[0, 1] - fy) ** 2
-        if not partial:
-            bound = max(bound, (stroke[n - 1, 0] - lx) ** 2 + (stroke[n - 1, 1] - ly) ** 2)
-        x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
-        for corner in range(8):
-            px, py, pw = project_point(matrix, width, height, boxes[w, 3 * (corner & 1)],
-                                       boxes[w, 1 + 3 * ((corner >> 1) & 1)], boxes[w, 2 + 3 * (corner >> 2)])
-            if pw <= 0:
-                x0 = np.nan
-                break
-            x0, x1, y0, y1 = min(x0, px), max(x1, px), min(y0, py), max(y1, py)
-        if not np.isnan(x0):
-            bound = max(bound, box_gap(stroke_box, x0, y0, x1, y1, False) ** 2)
-        bounds[w] = _shrink(bound, slack)
-    return bounds
+    out = np.empty(12)
+    turned = not project and query[4] != 0
+    out[4] = out[5] = np.inf
+    out[6] = out[7] = -np.inf
+    out[8] = out[9] = 0.0
+    for i in range(n):
+        x, y = stroke[i, 0], stroke[i, 1]
+        if not project:
+            x, y = x - stroke[0, 0], y - stroke[0, 1]
+            if turned:
+                x, y = turn_ground(x, y, -query[2])
+        if i == 0:
+            out[0], out[1] = x, y
+        out[2], out[3] = x, y
+        out[4], out[5], out[6], out[7] = min(out[4], x), min(out[5], y), max(out[6], x), max(out[7], y)
+        out[8] = max(out[8], math.hypot(x - out[0], y - out[1]))
+        out[9] = max(out[9], abs(x), abs(y))
+    out[9] = SLACK * (1.0 + out[9])
+    out[10] = np.inf if project else query[3]
+    out[11] = path_length(stroke)
+    return out
 
 
-@njit(parallel=True, cache=True)
-def ground_bounds(curves, lengths, headings, world_boxes, turned_boxes, turned_lasts, radii,
-                  stroke, turn, partial):
-    """Squared lower bounds ``(W,)`` and the yaw each candidate is turned by, on the ground.
+@njit(cache=True)
+def stroke_heading(stroke) -> float:
+    """The stroke's direction on the ground (see :mod:`dualmotion.sketch.turn`)."""
+    return heading_of(stroke - stroke[0], stroke.shape[0] - 1)
 
-    ``curves (W, n, 2)`` are the candidates resampled in metres, starting at
-    the origin; ``stroke (n, 2)`` the stroke on the ground. With ``turn`` a
-    candidate turns so that its direction (``headings``, or in partial mode
-    the direction of its first stroke-length metres) matches the stroke's;
-    ``turned_boxes``/``turned_lasts`` describe each candidate turned to
-    heading 0, ``world_boxes`` as recorded, ``radii`` its farthest point from
-    its start.
+
+@njit(cache=True)
+def lower_bound(f, project, query, summary, partial) -> float:
+    """Squared lower bound for features ``f`` of a window or a leaf (``inf``: no candidate)."""
+    bound = _projected(f, query, summary, partial) if project else _ground(f, query, summary, partial)
+    return _shrink(bound, summary[9])
+
+
+@njit(cache=True)
+def _shrink(bound, slack):
+    root = math.sqrt(bound) - slack
+    return bound if bound == np.inf else (root * root if root > 0 else 0.0)
+
+
+@njit(cache=True)
+def turned_prefix_bound(path, f, summary) -> float:
+    """Squared bound for ground window ``path`` (features ``f``) turned to a partial stroke.
+
+    Turned, the window is its heading-0 self turned by the difference
+    between its whole direction and the direction of the prefix the stroke's
+    length selects; the box of its heading-0 box so turned holds it.
     """
-    n_windows, n = curves.shape[0], stroke.shape[0]
-    relative = stroke - stroke[0]
-    stroke_heading = heading_of(relative, n - 1)
-    stroke_length = 0.0
-    for i in range(1, n):
-        stroke_length += math.sqrt((relative[i, 0] - relative[i - 1, 0]) ** 2
-                                   + (relative[i, 1] - relative[i - 1, 1]) ** 2)
-    stroke_radius = math.sqrt(((relative ** 2).sum(axis=1)).max())
-    # Turned to heading 0, the stroke can be compared with the candidates'
-    # precomputed turned boxes and ends, whatever their yaw.
-    frame = relative.copy()
-    if turn and not partial:
-        for i in range(n):
-            frame[i, 0], frame[i, 1] = turn_ground(relative[i, 0], relative[i, 1], -stroke_heading)
-    stroke_box = box_of(frame)
-    slack = _scale(relative)
-    bounds = np.empty(n_windows)
-    yaws = np.zeros(n_windows)
-    for w in prange(n_windows):
-        if turn and partial:
-            yaws[w] = wrap(stroke_heading - prefix_heading(curves[w], lengths[w], stroke_length))
-            bound = max(0.0, stroke_radius - radii[w]) ** 2
+    reach = summary[10]
+    turn = heading_of(path, path.shape[0] - 1) - prefix_heading(path, path_length(path), reach)
+    x0, z0, x1, z1 = np.inf, np.inf, -np.inf, -np.inf
+    for corner in range(4):
+        x, z = turn_ground(f[8 + 4 * (corner & 1)], f[10 + 4 * (corner >> 1)], turn)
+        x0, x1, z0, z1 = min(x0, x), max(x1, x), min(z0, z), max(z1, z)
+    gap = max(max(summary[6] - x1, x0 - summary[4]), max(summary[7] - z1, z0 - summary[5]))
+    return _shrink(max(gap, 0.0) ** 2, summary[9])
+
+
+@njit(cache=True)
+def _projected(f, query, summary, partial):
+    bound = 0.0
+    for part in range(3):  # first point, last point, path
+        seen, x0, y0, x1, y1 = _canvas_box(query, f, 6 * part)
+        if seen < 0:
+            return np.inf
+        if seen == 0 or (part == 1 and partial):
+            continue
+        if part == 2:
+            gap = max(max(summary[6] - x1, x0 - summary[4]), max(summary[7] - y1, y0 - summary[5]))
+            bound = max(bound, max(gap, 0.0) ** 2)
         else:
-            if turn:
-                yaws[w] = wrap(stroke_heading - headings[w])
-                box, lx, lz = turned_boxes[w], turned_lasts[w, 0], turned_lasts[w, 1]
-            else:
-                box, lx, lz = world_boxes[w], curves[w, n - 1, 0], curves[w, n - 1, 1]
-            bound = box_gap(stroke_box, box[0], box[1], box[2], box[3], not partial) ** 2
-            if not partial:
-                bound = max(bound, (frame[n - 1, 0] - lx) ** 2 + (frame[n - 1, 1] - lz) ** 2)
-        bounds[w] = _shrink(bound, slack)
-    return bounds, yaws
+            bound = max(bound, _to_box(summary[2 * part], summary[2 * part + 1], x0, y0, x1, y1))
+    return bound
+
+
+@njit(cache=True)
+def _ground(f, query, summary, partial):
+    turn = query[4] != 0
+    if turn and partial:
+        return max(summary[8] - f[25], 0.0) ** 2
+    last, box = (0, 8) if turn else (4, 16)
+    gap = 0.0
+    for c in range(4):  # x0, z0, x1, z1
+        low, high, s = f[box + 2 * c], f[box + 2 * c + 1], summary[4 + c]
+        stroke_side = low - s if c < 2 else s - high
+        gap = max(gap, stroke_side if partial else max(low - s, s - high))
+    bound = max(gap, 0.0) ** 2
+    if not partial:
+        bound = max(bound, _to_box(summary[2], summary[3], f[last], f[last + 2], f[last + 1], f[last + 3]))
+    return bound
+
+
+@njit(cache=True)
+def _to_box(px, py, x0, y0, x1, y1):
+    """Squared distance from ``(px, py)`` to the box ``[x0, x1] x [y0, y1]``."""
+    dx = max(max(x0 - px, px - x1), 0.0)
+    dy = max(max(y0 - py, py - y1), 0.0)
+    return dx * dx + dy * dy
+
+
+@njit(cache=True)
+def _canvas_box(query, f, at):
+    """Canvas box of the 3-D box in pairs ``at .. at + 5`` of ``f``, and whether it is seen:
+    1 wholly in front of the eye, 0 partly, -1 wholly behind."""
+    m = query[:16].reshape((4, 4))
+    width, height = query[16], query[17]
+    point = f[at] == f[at + 1] and f[at + 2] == f[at + 3] and f[at + 4] == f[at + 5]
+    x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
+    front = behind = 0
+    for corner in range(1 if point else 8):
+        px, py, w = project_point(m, width, height, f[at + (corner & 1)], f[at + 2 + ((corner >> 1) & 1)],
+                                  f[at + 4 + (corner >> 2)])
+        if w > 0:
+            front += 1
+            x0, x1, y0, y1 = min(x0, px), max(x1, px), min(y0, py), max(y1, py)
+        else:
+            behind += 1
+    seen = -1 if front == 0 else (1 if behind == 0 else 0)
+    return seen, x0, y0, x1, y1

@@ -2,48 +2,71 @@
 
 A candidate array is ``(W, P, 2)`` ground paths ``(x, z)`` (on ``y = 0``) or
 ``(W, P, 3)`` points, float32 as the database stores them. A query turns
-candidate ``w`` into the curve compared with the stroke in one of two ways:
+candidate ``w`` into the curve compared with the stroke in one of two ways
+(query vectors as in :mod:`dualmotion.sketch.bounds`):
 
-- projected: its ``P`` points through a view-projection matrix (placement
-  folded in) to canvas pixels, then resampled by arc length in pixels;
-  no curve at all if a point is behind the eye;
-- placed on the ground: its points (already resampled in metres) turned by
-  ``yaws[w]`` about the start and moved to ``offset``.
+- projected: its ``P`` points through the view-projection matrix (placement
+  folded in) to canvas pixels, then resampled by arc length in pixels; no
+  curve at all if a point is behind the eye;
+- on the ground: its points (already resampled in metres) turned about the
+  start by :func:`ground_yaw` and moved to the stroke's start.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
 
 from dualmotion.sketch.camera import project_point
 from dualmotion.sketch.stroke import resample
-from dualmotion.sketch.turn import turn_ground
+from dualmotion.sketch.turn import prefix_heading, turn_ground, wrap
 
 
 @njit(cache=True)
 def point3(points: np.ndarray, w: int, t: int) -> tuple[float, float, float]:
     """Point ``t`` of candidate ``w`` in 3-D (ground paths lie on ``y = 0``)."""
     if points.shape[2] == 2:
-        return float(points[w, t, 0]), 0.0, float(points[w, t, 1])
-    return float(points[w, t, 0]), float(points[w, t, 1]), float(points[w, t, 2])
+        return np.float64(points[w, t, 0]), 0.0, np.float64(points[w, t, 1])
+    return np.float64(points[w, t, 0]), np.float64(points[w, t, 1]), np.float64(points[w, t, 2])
 
 
 @njit(cache=True)
-def candidate_curve(points, w, project, matrix, width, height, yaws, offset, n):
+def candidate_curve(points, w, project, query, n):
     """The ``(n, 2)`` curve candidate ``w`` is compared as, or ``(0, 2)`` if it is behind the eye."""
     length = points.shape[1]
     if project:
+        m = query[:16].reshape((4, 4))
         pixels = np.empty((length, 2))
         for t in range(length):
             x, y, z = point3(points, w, t)
-            pixels[t, 0], pixels[t, 1], cw = project_point(matrix, width, height, x, y, z)
+            pixels[t, 0], pixels[t, 1], cw = project_point(m, query[16], query[17], x, y, z)
             if cw <= 0:
                 return np.empty((0, 2))
         return resample(pixels, n)
+    yaw = ground_yaw(points[w], query)
     curve = np.empty((length, 2))
     for t in range(length):
-        x, z = turn_ground(float(points[w, t, 0]), float(points[w, t, 1]), yaws[w])
-        curve[t, 0] = x + offset[0]
-        curve[t, 1] = z + offset[1]
+        x, z = turn_ground(np.float64(points[w, t, 0]), np.float64(points[w, t, 1]), yaw)
+        curve[t, 0] = x + query[0]
+        curve[t, 1] = z + query[1]
     return curve
+
+
+@njit(cache=True)
+def ground_yaw(path, query) -> float:
+    """The turn placing ground candidate ``path`` along the stroke: the stroke's heading minus
+    the path's (over its first ``reach`` metres), or 0 without turning."""
+    if query[4] == 0:
+        return 0.0
+    return wrap(query[2] - prefix_heading(path, path_length(path), query[3]))
+
+
+@njit(cache=True)
+def path_length(path) -> float:
+    """Length of polyline ``path (P, 2)``."""
+    total = 0.0
+    for t in range(1, path.shape[0]):
+        total += math.hypot(np.float64(path[t, 0]) - np.float64(path[t - 1, 0]), np.float64(path[t, 1]) - np.float64(path[t - 1, 1]))
+    return total

@@ -18,7 +18,6 @@ import numpy as np
 from dualmotion.database import LIMBS, Database
 from dualmotion.errors import CameraError, DatabaseError, DualMotionError, StrokeError
 from dualmotion.sketch.camera import Camera
-from dualmotion.sketch.index import global_paths, limb_paths
 from dualmotion.sketch.retrieve import SPACES, query_global, query_local
 from dualmotion.sketch.stroke import clean_stroke
 
@@ -87,10 +86,10 @@ def run_trajectory(args: argparse.Namespace) -> None:
     w = db.window_index(args.window)
     if args.stage == "global":
         start = np.zeros(3) if points is None else camera.unproject_to_ground(points[:1])[0]
-        path = global_paths(db).points[w].astype(float)
+        path = db.global_trajectories()[w].astype(float)
         world = np.column_stack([path[:, 0] + start[0], np.zeros(len(path)), path[:, 1] + start[2]])
     else:
-        world = limb_paths(db, _limb(args)).points[w].astype(float)
+        world = db.limb_trajectories(_limb(args))[w].astype(float)
     pixels, in_front = camera.project(world)
     if not in_front.all():
         raise CameraError(f"{args.stroke_camera}: window {args.window}'s trajectory passes behind the camera's eye "

@@ -7,9 +7,10 @@ The full distance is ``D[n-1, m-1]``; the partial-stroke distance (the stroke
 against the best prefix of the trajectory) is ``min_j D[n-1, j]``.
 
 The compiled kernel works on squared distances (the recurrence only takes
-maxima and minima, so the square root can wait until the end) and gives up
-on a pair as soon as a whole row exceeds a limit: every later cell, and so
-the answer, is at least that row's minimum.
+maxima and minima, so the square root can wait until the end) and, given a
+limit, computes only cells within it and gives up on a pair as soon as a
+whole row exceeds it: every later cell, and so the answer, is at least
+that row's minimum.
 """
 
 from __future__ import annotations
@@ -22,38 +23,63 @@ from numba import njit
 
 @njit(cache=True)
 def frechet_squared(p: np.ndarray, q: np.ndarray, limit: float, partial: bool) -> float:
-    """Squared discrete Fréchet distance of ``p (n, 2)`` and ``q (m, 2)``, or ``inf`` once it exceeds ``limit``.
+    """Squared discrete Fréchet distance of ``p (n, 2)`` and ``q (m, 2)``, or ``inf`` if it exceeds ``limit``.
 
-    ``limit`` is squared too; pass ``np.inf`` for the exact value.
+    ``limit`` is squared too; pass ``np.inf`` for the exact value. Only cells
+    within the limit are computed: a cell above it cannot be on a coupling
+    within it, so each row is the run of columns its live neighbours reach
+    (a band along the diagonal for curves that match).
     """
     n, m = p.shape[0], q.shape[0]
     previous = np.empty(m)
     current = np.empty(m)
-    c = 0.0
+    c, low, high = 0.0, 0, -1
     for j in range(m):
-        dx, dy = p[0, 0] - q[j, 0], p[0, 1] - q[j, 1]
-        c = max(c, dx * dx + dy * dy)
-        previous[j] = c
-    if previous[0] > limit:  # every cell is at least D[0, 0]
-        return np.inf
+        c = max(c, (p[0, 0] - q[j, 0]) ** 2 + (p[0, 1] - q[j, 1]) ** 2)
+        if c > limit:
+            break
+        previous[j], high = c, j
     for i in range(1, n):
-        px, py = p[i, 0], p[i, 1]
-        dx, dy = px - q[0, 0], py - q[0, 1]
-        c = max(previous[0], dx * dx + dy * dy)
-        current[0] = c
-        row_min = c
-        for j in range(1, m):
-            dx, dy = px - q[j, 0], py - q[j, 1]
-            d = dx * dx + dy * dy
-            reach = min(min(previous[j], previous[j - 1]), c)
-            c = reach if reach > d else d
-            current[j] = c
-            row_min = min(row_min, c)
-        if row_min > limit:
+        if high < 0:
             return np.inf
+        px, py = p[i, 0], p[i, 1]
+        next_low, next_high = -1, -1
+        # Columns low..high: the row above is known there (dead cells hold inf).
+        c = diagonal = np.inf
+        for j in range(low, high + 1):
+            up = previous[j]
+            reach = min(min(up, diagonal), c)
+            d = (px - q[j, 0]) ** 2 + (py - q[j, 1]) ** 2
+            c = reach if reach > d else d
+            if c > limit:
+                c = np.inf
+            else:
+                if next_low < 0:
+                    next_low = j
+                next_high = j
+            current[j] = c
+            diagonal = up
+        # Beyond high only the diagonal (once) and the cell to the left can reach.
+        reach = min(diagonal, c)
+        for j in range(high + 1, m):
+            if reach > limit:
+                break
+            d = (px - q[j, 0]) ** 2 + (py - q[j, 1]) ** 2
+            c = reach if reach > d else d
+            if c > limit:
+                break
+            if next_low < 0:
+                next_low = j
+            current[j] = c
+            next_high = j
+            reach = c
+        low, high = next_low, next_high
         previous, current = current, previous
-    best = previous.min() if partial else previous[m - 1]
-    return best if best <= limit else np.inf
+    if high < 0:
+        return np.inf
+    if partial:
+        return previous[low:high + 1].min()
+    return previous[m - 1] if high == m - 1 else np.inf
 
 
 def frechet(p: np.ndarray, q: np.ndarray, partial: bool = False) -> float:

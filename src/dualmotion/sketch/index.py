@@ -1,9 +1,16 @@
 """What the search reads from a database, computed on first use and kept with it.
 
-A database answers many queries; the arrays here (candidate points in the
-kernels' layout, their bounding boxes, the ground paths resampled in metres
-and their directions) depend on the database alone, never on a camera, so
-each is built once per database and reused.
+The arrays depend on the database alone, never on a camera, so each is
+built once per database. Candidates are reordered so that windows whose
+bounds look alike (similar first and last points) sit together in leaves
+of ``LEAF`` windows; each leaf keeps the union of its windows' features, so
+one cheap bound on a leaf can skip all its windows at once. ``original[i]``
+is the database index of row ``i``.
+
+Features are intervals, one ``(low, high)`` pair per quantity, so that a
+window (``low == high``, or a box's extent) and a leaf (the span over its
+windows) are bounded by the same code; :mod:`dualmotion.sketch.bounds`
+gives the layouts.
 """
 
 from __future__ import annotations
@@ -15,54 +22,47 @@ import numpy as np
 from numba import njit
 from scipy.spatial.transform import Rotation
 
+from dualmotion.database import LIMBS
 from dualmotion.errors import DatabaseError
 from dualmotion.sketch.stroke import N_SAMPLES, resample_all
 from dualmotion.sketch.turn import heading_of
 
-LIMBS = ("head", "left_hand", "right_hand")
+# Windows per leaf: small leaves bound tightly, large ones are few to scan.
+LEAF = 32
 
 _kept: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
-class Trajectories:
-    """Candidates seen through a camera: ``points (W, L, 2 | 3)`` float32 and their 3-D boxes ``(W, 6)``."""
+class Candidates:
+    """Candidate curves in leaf order with their features, ready for :func:`~dualmotion.sketch.search.search`.
 
-    points: np.ndarray
-    boxes: np.ndarray
-
-
-@dataclass(frozen=True)
-class GroundPaths:
-    """Centre-of-mass paths resampled in metres, each from the origin, with what turning them needs.
-
-    ``curves (W, n, 2)`` ground ``(x, z)``; ``lengths`` in metres; ``headings``
-    their directions (see :mod:`dualmotion.sketch.turn`); ``world_boxes`` and,
-    turned to heading 0, ``turned_boxes`` ``(x_min, z_min, x_max, z_max)`` and
-    ``turned_lasts``; ``radii`` the farthest point from the start.
+    ``points (W, P, 2 | 3)`` float32; ``features (W, F)`` and
+    ``leaf_features (leaves, F)``; leaf ``l`` holds rows
+    ``leaf_start[l] : leaf_start[l + 1]``; row ``i`` is database window
+    ``original[i]``, and database window ``w`` is row ``row_of[w]``.
     """
 
-    curves: np.ndarray
-    lengths: np.ndarray
-    headings: np.ndarray
-    world_boxes: np.ndarray
-    turned_boxes: np.ndarray
-    turned_lasts: np.ndarray
-    radii: np.ndarray
+    points: np.ndarray
+    features: np.ndarray
+    leaf_features: np.ndarray
+    leaf_start: np.ndarray
+    original: np.ndarray
+    row_of: np.ndarray
 
 
-def global_paths(db) -> Trajectories:
-    """Every window's ground path of the centre of mass from the origin, ``(W, L, 2)``."""
-    return _kept_for(db, "global", lambda: _trajectories(db.global_trajectories()))
+def global_candidates(db) -> Candidates:
+    """Every window's ground path of the centre of mass from the origin, ``(W, L, 2)``, seen through a camera."""
+    return _kept_for(db, "global", lambda: _projected(db.global_trajectories()))
 
 
-def limb_paths(db, limb: str) -> Trajectories:
+def limb_candidates(db, limb: str) -> Candidates:
     """Every window's ``limb`` path in the body frame, ``(W, L, 3)``."""
     _check_limb(limb)
-    return _kept_for(db, limb, lambda: _trajectories(db.limb_trajectories(limb)))
+    return _kept_for(db, limb, lambda: _projected(db.limb_trajectories(limb)))
 
 
-def world_limb_paths(db, limb: str) -> Trajectories:
+def world_limb_candidates(db, limb: str) -> Candidates:
     """Every window's ``limb`` path in the world on the moving character, its centre of
     mass starting above the origin: ``com(t) - com(0) on the ground + R_y(heading(t)) limb(t)``."""
     _check_limb(limb)
@@ -74,43 +74,73 @@ def world_limb_paths(db, limb: str) -> Trajectories:
         yaw = np.asarray(db.heading, dtype=float)[rows].reshape(-1)
         turns = Rotation.from_rotvec(np.outer(yaw, [0.0, 1.0, 0.0]))
         body = np.asarray(db.limb_trajectories(limb), dtype=float).reshape(-1, 3)
-        return _trajectories(com + turns.apply(body).reshape(com.shape))
+        return _projected(com + turns.apply(body).reshape(com.shape))
 
     return _kept_for(db, "world " + limb, build)
 
 
-def ground_paths(db) -> GroundPaths:
-    """The ground index: camera-independent, built once per database."""
+def ground_candidates(db) -> Candidates:
+    """Centre-of-mass paths resampled to ``N_SAMPLES`` points in metres, each from the origin:
+    the ground space's camera-independent index."""
 
     def build():
         # The kernels read float32 curves: every derived figure comes from those exact values.
-        stored = np.ascontiguousarray(resample_all(global_paths(db).points, N_SAMPLES), dtype=np.float32)
-        curves = stored.astype(float)
+        points = np.ascontiguousarray(resample_all(db.global_trajectories(), N_SAMPLES), dtype=np.float32)
+        curves = points.astype(float)
         headings = _headings(curves)
-        undo = Rotation.from_rotvec(np.outer(-headings, [0.0, 1.0, 0.0])).as_matrix()
-        flat = np.stack([curves[..., 0], np.zeros(curves.shape[:2]), curves[..., 1]], axis=-1)
-        turned = np.einsum("wij,wtj->wti", undo, flat)[..., [0, 2]]
-        return GroundPaths(
-            curves=stored,
-            lengths=np.linalg.norm(np.diff(curves, axis=1), axis=2).sum(axis=1),
-            headings=headings,
-            world_boxes=_boxes_2d(curves), turned_boxes=_boxes_2d(turned),
-            turned_lasts=np.ascontiguousarray(turned[:, -1]),
-            radii=np.linalg.norm(curves, axis=2).max(axis=1))
+        # R_y(-heading) on the ground's (x, z): each path turned to head along +Z.
+        undo = Rotation.from_rotvec(np.outer(-headings, [0.0, 1.0, 0.0])).as_matrix()[:, [0, 2]][:, :, [0, 2]]
+        turned = np.einsum("wij,wtj->wti", undo, curves)
+        radii = np.linalg.norm(curves, axis=2).max(axis=1)
+        quantities = np.column_stack([turned[:, -1], curves[:, -1], _box(turned), _box(curves), radii])
+        return _leafed(points, np.repeat(quantities, 2, axis=1), np.column_stack([turned[:, -1], radii]))
 
     return _kept_for(db, "ground", build)
 
 
-def _trajectories(points: np.ndarray) -> Trajectories:
-    points = np.ascontiguousarray(points, dtype=np.float32)
-    low, high = points.min(axis=1), points.max(axis=1)
-    if points.shape[2] == 2:  # ground paths lie on y = 0
-        low, high = (np.insert(b, 1, 0.0, axis=1) for b in (low, high))
-    return Trajectories(points, np.ascontiguousarray(np.hstack([low, high]), dtype=float))
+def _projected(paths: np.ndarray) -> Candidates:
+    points = np.ascontiguousarray(paths, dtype=np.float32)
+    spatial = points if points.shape[2] == 3 else np.insert(points, 1, 0.0, axis=2)  # ground paths: y = 0
+    first, last = spatial[:, 0].astype(float), spatial[:, -1].astype(float)
+    box = np.stack([spatial.min(axis=1), spatial.max(axis=1)], axis=2).reshape(len(points), 6).astype(float)
+    features = np.hstack([np.repeat(first, 2, axis=1), np.repeat(last, 2, axis=1), box])
+    return _leafed(points, features, np.hstack([first, last]))
 
 
-def _boxes_2d(curves: np.ndarray) -> np.ndarray:
-    return np.ascontiguousarray(np.hstack([curves.min(axis=1), curves.max(axis=1)]), dtype=float)
+def _leafed(points: np.ndarray, features: np.ndarray, keys: np.ndarray) -> Candidates:
+    order = _kd_order(keys)
+    features = np.ascontiguousarray(features[order])
+    leaf_start = np.append(np.arange(0, len(order), LEAF), len(order)).astype(np.int64)
+    # (low, high) pairs: a leaf spans its windows' lowest low and highest high.
+    leaf_features = np.minimum.reduceat(features, leaf_start[:-1], axis=0)
+    leaf_features[:, 1::2] = np.maximum.reduceat(features[:, 1::2], leaf_start[:-1], axis=0)
+    row_of = np.empty(len(order), np.int64)
+    row_of[order] = np.arange(len(order))
+    return Candidates(np.ascontiguousarray(points[order]), features, leaf_features, leaf_start,
+                      order.astype(np.int64), row_of)
+
+
+def _kd_order(keys: np.ndarray) -> np.ndarray:
+    """Windows ordered so that each run of ``LEAF`` is a compact cell of a k-d split of ``keys``."""
+    order = np.arange(len(keys))
+    out = []
+    stack = [order]
+    while stack:
+        part = stack.pop()
+        if len(part) <= LEAF:
+            out.append(part)
+            continue
+        spread = np.ptp(keys[part], axis=0)
+        axis = int(np.argmax(spread))
+        # Split on a multiple of LEAF so that every leaf but the last is full.
+        half = max(LEAF, (len(part) // 2) // LEAF * LEAF)
+        ranked = part[np.argsort(keys[part, axis], kind="stable")]
+        stack.extend([ranked[half:], ranked[:half]])
+    return np.concatenate(out)
+
+
+def _box(curves: np.ndarray) -> np.ndarray:
+    return np.hstack([curves.min(axis=1), curves.max(axis=1)])
 
 
 @njit(cache=True)

@@ -27,19 +27,21 @@ from scipy.spatial.transform import Rotation
 
 from dualmotion.compose.placement import parse_placement
 from dualmotion.errors import CameraError, DatabaseError
-from dualmotion.sketch.bounds import GROUND_NS, PROJECTED_NS, ground_bounds, projected_bounds
+from dualmotion.sketch.bounds import stroke_heading
 from dualmotion.sketch.camera import Camera, project_points
-from dualmotion.sketch.index import Trajectories, global_paths, ground_paths, limb_paths, world_limb_paths
+from dualmotion.sketch.candidates import ground_yaw, path_length
+from dualmotion.sketch.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
+                                     world_limb_candidates)
 from dualmotion.sketch.match import Match
-from dualmotion.sketch.search import top_k
+from dualmotion.sketch.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
 from dualmotion.sketch.threads import cores_for
 
 SPACES = ("screen", "ground")
 # Canvas coordinates beyond this are off any screen; clamping keeps shadows finite.
 FAR_PIXELS = 1e6
-_UNUSED = np.zeros(1)
-_IDENTITY = np.eye(4)
+# Rough serial cost of bounding one window, for choosing how many cores a search uses.
+WINDOW_NS = 40.0
 
 
 def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen", k: int = 5,
@@ -56,29 +58,22 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
         raise DatabaseError(f"unknown space {space!r}: choose one of {', '.join(SPACES)}")
     stroke_px = clean_stroke(points_px)
     start = camera.unproject_to_ground(stroke_px[:1])[0]
-    paths = global_paths(db)
+    paths = global_candidates(db)
     if space == "screen":
-        matrix = camera.view_projection @ _placement_matrix(start)
-        found, distances = _projected_top_k(paths, matrix, camera, resample(stroke_px, N_SAMPLES), k, partial)
+        matrix = camera.view_projection @ placement_matrix(start)
+        found, distances = _search(paths, True, projection_query(matrix, camera), resample(stroke_px, N_SAMPLES),
+                                   k, partial)
         yaws = np.zeros(len(found))
     else:
         stroke = resample(camera.unproject_to_ground(stroke_px)[:, [0, 2]], N_SAMPLES)
-        ground = ground_paths(db)
-        with cores_for(len(ground.curves) * (GROUND_NS if turn and partial else PROJECTED_NS)):
-            bounds, all_yaws = ground_bounds(ground.curves, ground.lengths, ground.headings, ground.world_boxes,
-                                             ground.turned_boxes, ground.turned_lasts, ground.radii,
-                                             stroke, bool(turn), bool(partial))
-        found, distances = top_k(ground.curves, False, _IDENTITY, 1.0, 1.0, all_yaws, stroke[0],
-                                 stroke, bounds, k, bool(partial))
-        yaws = all_yaws[found]
-        matrix = None
+        query = ground_query(stroke, partial, turn)
+        ground = ground_candidates(db)
+        found, distances = _search(ground, False, query, stroke, k, partial)
+        yaws = np.array([ground_yaw(ground.points[ground.row_of[w]], query) for w in found])
+    turns = Rotation.from_rotvec(np.outer(yaws, [0.0, 1.0, 0.0])).as_matrix()
     placements = [{"translation": [float(start[0]), 0.0, float(start[2])], "yaw": float(yaw)} for yaw in yaws]
-    if matrix is None:
-        turns = Rotation.from_rotvec(np.outer(yaws, [0.0, 1.0, 0.0])).as_matrix()
-        polylines = [_polyline(paths.points[w], camera.view_projection @ _placement_matrix(start, turn), camera)
-                     for w, turn in zip(found, turns)]
-    else:
-        polylines = [_polyline(paths.points[w], matrix, camera) for w in found]
+    polylines = [_polyline(paths, w, camera.view_projection @ placement_matrix(start, turn), camera)
+                 for w, turn in zip(found, turns)]
     return _matches(db, found, distances, polylines, placements)
 
 
@@ -90,10 +85,10 @@ def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5
     of mass, facing +Z). Matches carry no placement.
     """
     _check_k(k)
-    paths = limb_paths(db, limb)
-    found, distances = _projected_top_k(paths, camera.view_projection, camera,
-                                        resample(clean_stroke(points_px), N_SAMPLES), k, partial)
-    polylines = [_polyline(paths.points[w], camera.view_projection, camera) for w in found]
+    paths = limb_candidates(db, limb)
+    found, distances = _search(paths, True, projection_query(camera.view_projection, camera),
+                               resample(clean_stroke(points_px), N_SAMPLES), k, partial)
+    polylines = [_polyline(paths, w, camera.view_projection, camera) for w in found]
     return _matches(db, found, distances, polylines, [None] * len(found))
 
 
@@ -104,30 +99,39 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
     """
     _check_k(k)
     translation, yaw = parse_placement(placement)
-    turn = Rotation.from_rotvec([0.0, yaw, 0.0]).as_matrix()
-    matrix = camera.view_projection @ _placement_matrix(translation, turn)
-    paths = world_limb_paths(db, limb)
-    found, distances = _projected_top_k(paths, matrix, camera, resample(clean_stroke(points_px), N_SAMPLES),
-                                        k, partial)
+    matrix = camera.view_projection @ placement_matrix(translation, Rotation.from_rotvec([0.0, yaw, 0.0]).as_matrix())
+    paths = world_limb_candidates(db, limb)
+    found, distances = _search(paths, True, projection_query(matrix, camera),
+                               resample(clean_stroke(points_px), N_SAMPLES), k, partial)
     placed = {"translation": [float(v) for v in translation], "yaw": yaw}
-    polylines = [_polyline(paths.points[w], matrix, camera) for w in found]
+    polylines = [_polyline(paths, w, matrix, camera) for w in found]
     return _matches(db, found, distances, polylines, [placed] * len(found))
 
 
-def _projected_top_k(paths: Trajectories, matrix: np.ndarray, camera: Camera, stroke: np.ndarray,
-                     k: int, partial: bool) -> tuple[np.ndarray, np.ndarray]:
-    matrix = np.ascontiguousarray(matrix)
-    with cores_for(len(paths.points) * PROJECTED_NS):
-        bounds = projected_bounds(paths.points, paths.boxes, matrix, camera.width, camera.height, stroke,
+def _search(candidates: Candidates, project: bool, query: np.ndarray, stroke: np.ndarray, k: int,
+            partial: bool) -> tuple[np.ndarray, np.ndarray]:
+    with cores_for(len(candidates.points) * WINDOW_NS):
+        found, distances, _ = search(candidates.points, candidates.features, candidates.leaf_features,
+                                  candidates.leaf_start, candidates.original, project, query, stroke, k,
                                   bool(partial))
-    found, distances = top_k(paths.points, True, matrix, camera.width, camera.height, _UNUSED, _UNUSED,
-                             stroke, bounds, k, bool(partial))
-    if len(paths.points) and not len(found):
+    if project and len(candidates.points) and not len(found):
         raise CameraError("the camera puts every window's trajectory behind the eye: look toward the character")
     return found, distances
 
 
-def _placement_matrix(translation: np.ndarray, turn: np.ndarray | None = None) -> np.ndarray:
+def projection_query(matrix: np.ndarray, camera: Camera) -> np.ndarray:
+    """The search's query vector for candidates seen through ``matrix`` on ``camera``'s canvas."""
+    return np.concatenate([matrix.ravel(), [camera.width, camera.height]])
+
+
+def ground_query(stroke: np.ndarray, partial: bool, turn: bool) -> np.ndarray:
+    """The search's query vector for ground candidates placed at the start of ``stroke`` (metres),
+    turned to its heading over the stroke's length (partial) or over their own (full)."""
+    reach = path_length(stroke) if partial else np.inf
+    return np.array([stroke[0, 0], stroke[0, 1], stroke_heading(stroke), reach, float(bool(turn))])
+
+
+def placement_matrix(translation: np.ndarray, turn: np.ndarray | None = None) -> np.ndarray:
     """4×4 of a placement: ``turn`` (3×3 about +Y), then move by ``translation``."""
     m = np.eye(4)
     if turn is not None:
@@ -136,8 +140,9 @@ def _placement_matrix(translation: np.ndarray, turn: np.ndarray | None = None) -
     return m
 
 
-def _polyline(points: np.ndarray, matrix: np.ndarray, camera: Camera) -> np.ndarray:
-    """A candidate's frames ``(L, 2 | 3)`` through ``matrix`` in canvas pixels, those behind the eye left out."""
+def _polyline(candidates: Candidates, w: int, matrix: np.ndarray, camera: Camera) -> np.ndarray:
+    """Window ``w``'s frames through ``matrix`` in canvas pixels, those behind the eye left out."""
+    points = candidates.points[candidates.row_of[w]]
     flat = np.zeros((len(points), 3))
     flat[:, [0, 2] if points.shape[1] == 2 else [0, 1, 2]] = points
     pixels, w = np.empty((len(points), 2)), np.empty(len(points))

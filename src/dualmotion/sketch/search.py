@@ -1,14 +1,22 @@
 """Exact top-k Fréchet search: what brute force returns, without computing most of it.
 
-Order is ``(distance, window index)``, so ties go to the earlier window.
-The search takes a cheap upper bound on the k-th distance from the windows
-with the smallest lower bounds, keeps only windows whose lower bound does
-not exceed it, and evaluates those in order of bound, in batches spread
-over the cores; each evaluation abandons its recurrence once a row exceeds
-the current limit (the k-th distance found, or the upper bound), and the
-search stops at the first window whose lower bound exceeds it.
-A window is dropped only when its distance provably exceeds the final k-th,
-so the result equals sorting every window's distance.
+Order is ``(distance, database window index)``, so ties go to the earlier
+window. The search
+
+1. bounds every leaf of windows (:mod:`dualmotion.sketch.index`) from below;
+2. takes the windows with the smallest bounds in the most promising leaves
+   and couples their points at the same pace: that coupling's longest leash
+   is an upper bound, so the k-th smallest of them bounds the k-th best
+   distance, the first *limit*;
+3. bounds the windows of every leaf whose bound does not exceed the limit;
+4. evaluates the survivors in rounds, smallest bounds first, spread over
+   the cores: each round's upper bounds lower the limit first, then each
+   recurrence computes only cells within the limit and gives up once a row
+   exceeds it; the limit falls to the k-th distance found, and windows whose
+   bound exceeds it are dropped before each round.
+
+A window is dropped only when its distance provably exceeds the final k-th
+distance, so the result equals sorting every window's distance.
 """
 
 from __future__ import annotations
@@ -16,113 +24,194 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from dualmotion.sketch.candidates import candidate_curve
+from dualmotion.sketch.bounds import lower_bound, summarise, turned_prefix_bound
+from dualmotion.sketch.candidates import candidate_curve, path_length
 from dualmotion.sketch.frechet import frechet_squared
-from dualmotion.sketch.threads import cores_for
+from dualmotion.sketch.index import LEAF
 
-# The windows with the smallest lower bounds whose cheap upper bounds set the
-# first abandoning limit; batches then start small (early evaluations tighten
-# the limit most) and double up to MAX_BATCH.
+# Windows whose upper bounds set the first limit, windows in the first round
+# (those with the smallest bounds: they bring the limit down most), and in
+# every later round (enough to keep both cores busy).
 SEEDS = 16
-MAX_BATCH = 512
-# Rough serial cost of evaluating one candidate, for choosing threads.
-EVALUATION_NS = 5000.0
-
-
-def top_k(points, project, matrix, width, height, yaws, offset, stroke, bounds, k, partial):
-    """Indices and distances of the ``k`` best candidates (best first, fewer if fewer are valid).
-
-    ``points``, ``project``, ``matrix``, ``width``, ``height``, ``yaws`` and
-    ``offset`` say how each candidate becomes a curve (see
-    :func:`~dualmotion.sketch.candidates.candidate_curve`); ``bounds (W,)``
-    are squared lower bounds on each candidate's squared distance to
-    ``stroke (n, 2)``; ``partial`` matches the stroke to the best prefix.
-    """
-    how = (points, project, matrix, width, height, yaws, offset)
-    order, limit = _plan(*how, stroke, bounds, k)
-    with cores_for(len(order) * EVALUATION_NS):
-        return _evaluate(*how, stroke, bounds, k, partial, order, limit)
+FIRST_ROUND = 32
+ROUND = 256
 
 
 @njit(cache=True)
-def _plan(points, project, matrix, width, height, yaws, offset, stroke, bounds, k):
-    """The windows worth evaluating, by increasing lower bound, and a first abandoning limit."""
-    seeds = _smallest(bounds, max(k, SEEDS))
-    # Pairing point i with point i is one coupling, so its longest leash bounds
-    # the distance from above: k seeds under a limit mean the k-th best is too.
-    upper = np.empty(len(seeds))
-    for b in range(len(seeds)):
-        curve = candidate_curve(points, seeds[b], project, matrix, width, height, yaws, offset, len(stroke))
-        upper[b] = _diagonal(stroke, curve)
-    limit = np.sort(upper)[k - 1] if len(upper) >= k else np.inf
-    return _survivors(bounds, limit), limit
+def search(points, features, leaf_features, leaf_start, original, project, query, stroke, k, partial):
+    """Database indices and distances of the ``k`` best candidates, best first (fewer if fewer are valid),
+    and how many windows were bounded one by one and how many evaluated.
+
+    ``points``, ``features``, ``leaf_features``, ``leaf_start`` and
+    ``original`` are a :class:`~dualmotion.sketch.index.Candidates`;
+    ``project`` and ``query`` say how a candidate becomes a curve
+    (:mod:`dualmotion.sketch.candidates`); ``stroke (n, 2)`` is resampled;
+    ``partial`` matches the stroke to the best prefix of each candidate.
+    """
+    summary = summarise(stroke, project, query)
+    leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial)
+    # Seeds from the leaves with the smallest bounds, enough to hold SEEDS windows.
+    seed_rows = _rows_of(leaf_start, _smallest(leaf_bound, SEEDS // LEAF + 2))
+    seed_bound = np.empty(len(seed_rows))
+    for i in range(len(seed_rows)):
+        seed_bound[i] = lower_bound(features[seed_rows[i]], project, query, summary, partial)
+    seeds = seed_rows[_smallest(seed_bound, SEEDS)]
+    seeded = np.full(k, np.inf)  # the k smallest upper bounds of the seeds
+    for i in range(len(seeds)):
+        curve = candidate_curve(points, seeds[i], project, query, len(stroke))
+        _push(seeded, _aligned(stroke, curve, summary[11], partial))
+    rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= seeded[k - 1])[0])
+    bound = _bounds(features, rows, project, query, summary, partial)
+    if not project and query[4] != 0 and partial:
+        _tighten_turned(points, features, rows, bound, seeded[k - 1], summary)
+    # Each window is in one round, so the rounds' upper bounds are of distinct windows.
+    upper = np.full(k, np.inf)
+    best = np.full(k, np.inf)
+    best_window = np.full(k, -1, dtype=np.int64)
+    # Each window is in one round, so the rounds' upper bounds are of distinct windows.
+    upper = np.full(k, np.inf)
+    # First round: the smallest bounds, to bring the limit down; then the rest
+    # in leaf order, each skipped if its bound exceeds the limit by its turn.
+    first = _smallest(bound, FIRST_ROUND)
+    _round(rows[first], points, project, query, stroke, summary, partial, original, seeded, upper, best, best_window)
+    bound[first] = np.inf  # done
+    evaluated, position = len(first), 0
+    batch = np.empty(ROUND, dtype=np.int64)
+    while position < len(rows):
+        limit = min(seeded[k - 1], upper[k - 1], best[k - 1])
+        count = 0
+        while position < len(rows) and count < ROUND:
+            if bound[position] <= limit and bound[position] < np.inf:
+                batch[count] = rows[position]
+                count += 1
+            position += 1
+        _round(batch[:count], points, project, query, stroke, summary, partial, original, seeded, upper, best,
+               best_window)
+        evaluated += count
+    valid = best_window >= 0
+    return best_window[valid], np.sqrt(best[valid]), np.array([len(rows), evaluated])
+
+
+@njit(cache=True)
+def _round(batch, points, project, query, stroke, summary, partial, original, seeded, upper, best, best_window):
+    """Evaluate candidates ``batch``: their upper bounds first lower the limit, then their exact distances."""
+    k = len(best)
+    curves, aligned = _curves(points, batch, project, query, stroke, summary[11], partial)
+    for i in range(len(batch)):
+        _push(upper, aligned[i])
+    found = _distances(curves, aligned, stroke, min(seeded[k - 1], upper[k - 1], best[k - 1]), partial)
+    for i in range(len(batch)):
+        _insert(best, best_window, found[i], original[batch[i]])
 
 
 @njit(parallel=True, cache=True)
-def _evaluate(points, project, matrix, width, height, yaws, offset, stroke, bounds, k, partial, order, limit):
-    """Exact distances of ``order``'s windows in batches, abandoning above the k-th found or ``limit``."""
-    best = np.full(k, np.inf)
-    best_index = np.full(k, -1, dtype=np.int64)
-    position, size = 0, k
-    while position < len(order):
-        limit = min(limit, best[k - 1])
-        stop = min(position + size, len(order))
-        while stop > position and bounds[order[stop - 1]] > limit:
-            stop -= 1
-        if stop == position:
-            break
-        found = np.empty(stop - position)
-        for b in prange(stop - position):
-            curve = candidate_curve(points, order[position + b], project, matrix, width, height, yaws, offset,
-                                    len(stroke))
-            found[b] = frechet_squared(stroke, curve, limit, partial) if len(curve) else np.inf
-        for b in range(stop - position):
-            _insert(best, best_index, found[b], order[position + b])
-        position, size = stop, min(2 * size, MAX_BATCH)
-    valid = best_index >= 0
-    return best_index[valid], np.sqrt(best[valid])
+def _bounds(features, rows, project, query, summary, partial):
+    """Lower bounds of ``rows`` of ``features``."""
+    out = np.empty(len(rows))
+    for i in prange(len(rows)):
+        out[i] = lower_bound(features[rows[i]], project, query, summary, partial)
+    return out
+
+
+@njit(parallel=True, cache=True)
+def _tighten_turned(points, features, rows, bound, limit, summary):
+    """Raise the bounds (those not already above ``limit``) of ground windows turned to a partial stroke."""
+    for i in prange(len(rows)):
+        if bound[i] <= limit:
+            bound[i] = max(bound[i], turned_prefix_bound(points[rows[i]], features[rows[i]], summary))
+
+
+@njit(parallel=True, cache=True)
+def _curves(points, rows, project, query, stroke, stroke_length, partial):
+    """The curves of candidates ``rows`` ``(len(rows), n, 2)`` and their upper bounds (``inf``: no curve)."""
+    n = len(stroke)
+    curves = np.empty((len(rows), n, 2))
+    aligned = np.empty(len(rows))
+    for i in prange(len(rows)):
+        curve = candidate_curve(points, rows[i], project, query, n)
+        aligned[i] = _aligned(stroke, curve, stroke_length, partial)
+        for t in range(len(curve)):
+            curves[i, t, 0], curves[i, t, 1] = curve[t, 0], curve[t, 1]
+    return curves, aligned
+
+
+@njit(parallel=True, cache=True)
+def _distances(curves, aligned, stroke, limit, partial):
+    """Squared distances of ``curves`` to ``stroke`` (``inf`` above ``limit`` or without a curve)."""
+    out = np.empty(len(curves))
+    for i in prange(len(curves)):
+        out[i] = frechet_squared(stroke, curves[i], limit, partial) if aligned[i] < np.inf else np.inf
+    return out
 
 
 @njit(cache=True)
-def _diagonal(stroke, curve):
-    """Squared longest leash of pairing ``stroke[i]`` with ``curve[i]`` (``inf`` for no curve)."""
-    if len(curve) != len(stroke):
+def _aligned(stroke, curve, stroke_length, partial):
+    """Squared longest leash of a coupling walking both curves at the same pace: point i with
+    point i, or in partial mode with the point as far along the curve as the stroke is long
+    (``inf`` for no curve). Any coupling bounds the distance from above.
+    """
+    n = len(stroke)
+    if len(curve) != n:
         return np.inf
+    pace = 1.0
+    if partial:
+        length = path_length(curve)
+        pace = min(1.0, stroke_length / length) if length > 0 else 1.0
     longest = 0.0
-    for i in range(len(stroke)):
-        longest = max(longest, (stroke[i, 0] - curve[i, 0]) ** 2 + (stroke[i, 1] - curve[i, 1]) ** 2)
+    for i in range(n):
+        j = min(n - 1, int(i * pace))
+        longest = max(longest, (stroke[i, 0] - curve[j, 0]) ** 2 + (stroke[i, 1] - curve[j, 1]) ** 2)
     return longest
 
 
 @njit(cache=True)
-def _insert(best, best_index, distance, index):
-    """Put ``(distance, index)`` into the sorted top-k if it belongs there."""
+def _push(smallest, value):
+    """Keep ``value`` in the sorted array ``smallest`` if it is smaller than its last."""
+    i = len(smallest) - 1
+    if not value < smallest[i]:
+        return
+    while i > 0 and smallest[i - 1] > value:
+        smallest[i] = smallest[i - 1]
+        i -= 1
+    smallest[i] = value
+
+
+@njit(cache=True)
+def _insert(best, best_window, distance, window):
+    """Put ``(distance, window)`` into the sorted top-k if it belongs there."""
     k = len(best)
     if not distance < np.inf:
         return
-    if distance > best[k - 1] or (distance == best[k - 1] and 0 <= best_index[k - 1] < index):
+    if distance > best[k - 1] or (distance == best[k - 1] and 0 <= best_window[k - 1] < window):
         return
     i = k - 1
-    while i > 0 and (best[i - 1] > distance or (best[i - 1] == distance and best_index[i - 1] > index)):
-        best[i], best_index[i] = best[i - 1], best_index[i - 1]
+    while i > 0 and (best[i - 1] > distance or (best[i - 1] == distance and best_window[i - 1] > window)):
+        best[i], best_window[i] = best[i - 1], best_window[i - 1]
         i -= 1
-    best[i], best_index[i] = distance, index
+    best[i], best_window[i] = distance, window
 
 
 @njit(cache=True)
-def _smallest(bounds, k):
-    """The ``k`` windows with the smallest finite bounds, by ``(bound, index)``."""
+def _smallest(values, k):
+    """Positions of the ``k`` smallest finite ``values``."""
     chosen = np.full(k, np.inf)
-    chosen_index = np.full(k, -1, dtype=np.int64)
-    for w in range(len(bounds)):
-        if bounds[w] < chosen[k - 1]:
-            _insert(chosen, chosen_index, bounds[w], w)
-    return chosen_index[chosen_index >= 0]
+    at = np.full(k, -1, dtype=np.int64)
+    for i in range(len(values)):
+        if values[i] < chosen[k - 1]:
+            _insert(chosen, at, values[i], i)
+    return at[at >= 0]
 
 
 @njit(cache=True)
-def _survivors(bounds, limit):
-    """Windows whose finite bound does not exceed ``limit``, by increasing bound."""
-    keep = (bounds <= limit) & (bounds < np.inf)
-    survivors = np.nonzero(keep)[0]
-    return survivors[np.argsort(bounds[survivors], kind="mergesort")]
+def _rows_of(leaf_start, leaves):
+    """Every row of ``leaves``."""
+    count = 0
+    for leaf in leaves:
+        count += leaf_start[leaf + 1] - leaf_start[leaf]
+    rows = np.empty(count, dtype=np.int64)
+    at = 0
+    for leaf in leaves:
+        for row in range(leaf_start[leaf], leaf_start[leaf + 1]):
+            rows[at] = row
+            at += 1
+    return rows

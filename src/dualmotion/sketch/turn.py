@@ -26,8 +26,8 @@ def heading_of(path: np.ndarray, count: int) -> float:
     mx = 0.0
     mz = 0.0
     for i in range(count + 1):
-        mx += float(path[i, 0]) - float(path[0, 0])
-        mz += float(path[i, 1]) - float(path[0, 1])
+        mx += np.float64(path[i, 0]) - np.float64(path[0, 0])
+        mz += np.float64(path[i, 1]) - np.float64(path[0, 1])
     mx /= count + 1
     mz /= count + 1
     if mx * mx + mz * mz <= STILL * STILL:
@@ -37,16 +37,15 @@ def heading_of(path: np.ndarray, count: int) -> float:
 
 @njit(cache=True)
 def prefix_heading(path: np.ndarray, length: float, reach: float) -> float:
-    """Direction of the first ``reach`` metres of ``path``, a path ``length`` metres long.
+    """Direction of the first ``reach`` metres of ``path``, a path ``length`` metres long
+    (``reach = inf``: the whole path).
 
     What a partial stroke ``reach`` metres long is compared with: the part of
     the candidate it has had time to cover.
     """
     n = path.shape[0]
-    count = n - 1
-    if length > 0:
-        count = min(max(int(round(reach / length * (n - 1))), 1), n - 1)
-    return heading_of(path, count)
+    share = min(reach / length, 1.0) if length > 0 else 1.0
+    return heading_of(path, max(int(round(share * (n - 1))), 1))
 
 
 @njit(cache=True)
