@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import threading
 from pathlib import Path
 from urllib.parse import unquote
 
@@ -34,13 +35,21 @@ def raw_get(app, raw_path: str) -> int:
              "client": ("127.0.0.1", 1)}
     sent = []
 
+    requests = [{"type": "http.request", "body": b"", "more_body": False}]
+
     async def receive():
-        return {"type": "http.request", "body": b"", "more_body": False}
+        # One request, then silence: a response that listens for a disconnect waits, as on a socket.
+        if requests:
+            return requests.pop()
+        await asyncio.get_running_loop().create_future()
 
     async def send(message):
         sent.append(message)
 
-    asyncio.run(app(scope, receive, send))
+    # A thread of its own: a session-wide Playwright browser keeps an event loop running in this one.
+    worker = threading.Thread(target=asyncio.run, args=(app(scope, receive, send),))
+    worker.start()
+    worker.join()
     return next(m["status"] for m in sent if m["type"] == "http.response.start")
 
 
