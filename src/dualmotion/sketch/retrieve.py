@@ -58,11 +58,10 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
         raise DatabaseError(f"unknown space {space!r}: choose one of {', '.join(SPACES)}")
     stroke_px = clean_stroke(points_px)
     start = camera.unproject_to_ground(stroke_px[:1])[0]
-    paths = global_candidates(db)
+    matrix = camera.view_projection @ placement_matrix(start)
     if space == "screen":
-        matrix = camera.view_projection @ placement_matrix(start)
-        found, distances = _search(paths, True, projection_query(matrix, camera), resample(stroke_px, N_SAMPLES),
-                                   k, partial)
+        found, distances = _search(global_candidates(db), True, projection_query(matrix, camera),
+                                   resample(stroke_px, N_SAMPLES), k, partial)
         yaws = np.zeros(len(found))
     else:
         stroke = resample(camera.unproject_to_ground(stroke_px)[:, [0, 2]], N_SAMPLES)
@@ -70,10 +69,8 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
         ground = ground_candidates(db)
         found, distances = _search(ground, False, query, stroke, k, partial)
         yaws = np.array([ground_yaw(ground.points[ground.row_of[w]], query) for w in found])
-    turns = Rotation.from_rotvec(np.outer(yaws, [0.0, 1.0, 0.0])).as_matrix()
     placements = [{"translation": [float(start[0]), 0.0, float(start[2])], "yaw": float(yaw)} for yaw in yaws]
-    polylines = [_polyline(paths, w, camera.view_projection @ placement_matrix(start, turn), camera)
-                 for w, turn in zip(found, turns)]
+    polylines = _polylines(global_candidates(db), found, matrix, camera, yaws if space == "ground" else None)
     return _matches(db, found, distances, polylines, placements)
 
 
@@ -88,7 +85,7 @@ def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5
     paths = limb_candidates(db, limb)
     found, distances = _search(paths, True, projection_query(camera.view_projection, camera),
                                resample(clean_stroke(points_px), N_SAMPLES), k, partial)
-    polylines = [_polyline(paths, w, camera.view_projection, camera) for w in found]
+    polylines = _polylines(paths, found, camera.view_projection, camera)
     return _matches(db, found, distances, polylines, [None] * len(found))
 
 
@@ -104,8 +101,7 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
     found, distances = _search(paths, True, projection_query(matrix, camera),
                                resample(clean_stroke(points_px), N_SAMPLES), k, partial)
     placed = {"translation": [float(v) for v in translation], "yaw": yaw}
-    polylines = [_polyline(paths, w, matrix, camera) for w in found]
-    return _matches(db, found, distances, polylines, [placed] * len(found))
+    return _matches(db, found, distances, _polylines(paths, found, matrix, camera), [placed] * len(found))
 
 
 def _search(candidates: Candidates, project: bool, query: np.ndarray, stroke: np.ndarray, k: int,
@@ -140,14 +136,20 @@ def placement_matrix(translation: np.ndarray, turn: np.ndarray | None = None) ->
     return m
 
 
-def _polyline(candidates: Candidates, w: int, matrix: np.ndarray, camera: Camera) -> np.ndarray:
-    """Window ``w``'s frames through ``matrix`` in canvas pixels, those behind the eye left out."""
-    points = candidates.points[candidates.row_of[w]]
-    flat = np.zeros((len(points), 3))
-    flat[:, [0, 2] if points.shape[1] == 2 else [0, 1, 2]] = points
-    pixels, w = np.empty((len(points), 2)), np.empty(len(points))
-    project_points(np.ascontiguousarray(matrix), camera.width, camera.height, flat, pixels, w)
-    return np.clip(pixels[w > 0], -FAR_PIXELS, FAR_PIXELS)
+def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, camera: Camera,
+               yaws: np.ndarray | None = None) -> list[np.ndarray]:
+    """The found windows' frames, each first turned by its yaw about the start, through ``matrix``
+    in canvas pixels, those behind the eye left out."""
+    points = candidates.points[candidates.row_of[found]]
+    flat = np.zeros((*points.shape[:2], 3))
+    flat[..., [0, 2] if points.shape[2] == 2 else [0, 1, 2]] = points
+    if yaws is not None:
+        turns = Rotation.from_rotvec(np.outer(yaws, [0.0, 1.0, 0.0])).as_matrix()
+        flat = np.einsum("kij,ktj->kti", turns, flat)
+    pixels, w = np.empty((flat.size // 3, 2)), np.empty(flat.size // 3)
+    project_points(np.ascontiguousarray(matrix), camera.width, camera.height, flat.reshape(-1, 3), pixels, w)
+    pixels, seen = pixels.reshape(*flat.shape[:2], 2), (w > 0).reshape(flat.shape[:2])
+    return [np.clip(p[s], -FAR_PIXELS, FAR_PIXELS) for p, s in zip(pixels, seen)]
 
 
 def _matches(db, found, distances, polylines, placements) -> list[Match]:

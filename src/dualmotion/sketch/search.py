@@ -4,16 +4,17 @@ Order is ``(distance, database window index)``, so ties go to the earlier
 window. The search
 
 1. bounds every leaf of windows (:mod:`dualmotion.sketch.index`) from below;
-2. takes the windows with the smallest bounds in the most promising leaves
-   and couples their points at the same pace: that coupling's longest leash
-   is an upper bound, so the k-th smallest of them bounds the k-th best
-   distance, the first *limit*;
-3. bounds the windows of every leaf whose bound does not exceed the limit;
-4. evaluates the survivors in rounds, smallest bounds first, spread over
-   the cores: each round's upper bounds lower the limit first, then each
-   recurrence computes only cells within the limit and gives up once a row
-   exceeds it; the limit falls to the k-th distance found, and windows whose
-   bound exceeds it are dropped before each round.
+2. evaluates, as a first round, the windows with the smallest bounds in
+   the most promising leaves;
+3. bounds the windows of every leaf whose bound does not exceed the limit
+   (the k-th best distance found so far, or less);
+4. evaluates the windows whose bound does not exceed the limit in rounds
+   spread over the cores.
+
+A round couples each candidate with the stroke at the same pace: that
+coupling's longest leash is an upper bound, so the k-th smallest of them
+lowers the limit before the exact distances; each recurrence then computes
+only cells within the limit and gives up once a row exceeds it.
 
 A window is dropped only when its distance provably exceeds the final k-th
 distance, so the result equals sorting every window's distance.
@@ -29,11 +30,14 @@ from dualmotion.sketch.candidates import candidate_curve, path_length
 from dualmotion.sketch.frechet import frechet_squared
 from dualmotion.sketch.index import LEAF
 
-# Windows whose upper bounds set the first limit, windows in the first round
-# (those with the smallest bounds: they bring the limit down most), and in
-# every later round (enough to keep both cores busy).
-SEEDS = 16
-FIRST_ROUND = 32
+# The first round (windows with the smallest bounds: they bring the limit
+# down most) takes one window in FIRST_SHARE, at least k, at most FIRST_ROUND.
+# Up to SORTED remaining windows go by increasing bound, in rounds growing
+# from k; more go in leaf order. Rounds grow to ROUND, enough to keep both
+# cores busy.
+FIRST_SHARE = 16
+FIRST_ROUND = 64
+SORTED = 4096
 ROUND = 256
 
 
@@ -50,56 +54,63 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     """
     summary = summarise(stroke, project, query)
     leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial)
-    # Seeds from the leaves with the smallest bounds, enough to hold SEEDS windows.
-    seed_rows = _rows_of(leaf_start, _smallest(leaf_bound, SEEDS // LEAF + 2))
-    seed_bound = np.empty(len(seed_rows))
-    for i in range(len(seed_rows)):
-        seed_bound[i] = lower_bound(features[seed_rows[i]], project, query, summary, partial)
-    seeds = seed_rows[_smallest(seed_bound, SEEDS)]
-    seeded = np.full(k, np.inf)  # the k smallest upper bounds of the seeds
-    for i in range(len(seeds)):
-        curve = candidate_curve(points, seeds[i], project, query, len(stroke))
-        _push(seeded, _aligned(stroke, curve, summary[11], partial))
-    rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= seeded[k - 1])[0])
-    bound = _bounds(features, rows, project, query, summary, partial)
-    if not project and query[4] != 0 and partial:
-        _tighten_turned(points, features, rows, bound, seeded[k - 1], summary)
-    # Each window is in one round, so the rounds' upper bounds are of distinct windows.
-    upper = np.full(k, np.inf)
     best = np.full(k, np.inf)
     best_window = np.full(k, -1, dtype=np.int64)
     # Each window is in one round, so the rounds' upper bounds are of distinct windows.
     upper = np.full(k, np.inf)
-    # First round: the smallest bounds, to bring the limit down; then the rest
-    # in leaf order, each skipped if its bound exceeds the limit by its turn.
-    first = _smallest(bound, FIRST_ROUND)
-    _round(rows[first], points, project, query, stroke, summary, partial, original, seeded, upper, best, best_window)
-    bound[first] = np.inf  # done
-    evaluated, position = len(first), 0
-    batch = np.empty(ROUND, dtype=np.int64)
+    # First round: the smallest bounds in the leaves with the smallest bounds,
+    # evaluated to bring the limit down before any other window is looked at.
+    size = max(k, min(len(points) // FIRST_SHARE, FIRST_ROUND))
+    seed_rows = _rows_of(leaf_start, _smallest(leaf_bound, size // LEAF + 2))
+    seed_bound = _bounds(features, seed_rows, project, query, summary, partial)
+    first = np.sort(seed_rows[_smallest(seed_bound, size)])
+    _round(first, points, project, query, stroke, summary, partial, original, upper, best, best_window)
+    limit = min(upper[k - 1], best[k - 1])
+    rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= limit)[0])
+    bound = _bounds(features, rows, project, query, summary, partial)
+    if not project and query[4] != 0 and partial:
+        _tighten_turned(points, features, rows, bound, limit, summary)
+    # The rest by increasing bound when few enough to sort, else in leaf order;
+    # each skipped if its bound exceeds the limit by its turn.
+    ordered = len(rows) <= SORTED
+    order = np.argsort(bound) if ordered else np.arange(len(rows))
+    most = max(k, ROUND)
+    evaluated, position, size = len(first), 0, k if ordered else most
+    batch = np.empty(most, dtype=np.int64)
     while position < len(rows):
-        limit = min(seeded[k - 1], upper[k - 1], best[k - 1])
+        limit = min(upper[k - 1], best[k - 1])
         count = 0
-        while position < len(rows) and count < ROUND:
-            if bound[position] <= limit and bound[position] < np.inf:
-                batch[count] = rows[position]
+        while position < len(rows) and count < size:
+            at = order[position]
+            if ordered and bound[at] > limit:
+                position = len(rows)
+                break
+            if bound[at] <= limit and bound[at] < np.inf and not _contains(first, rows[at]):
+                batch[count] = rows[at]
                 count += 1
             position += 1
-        _round(batch[:count], points, project, query, stroke, summary, partial, original, seeded, upper, best,
-               best_window)
+        _round(batch[:count], points, project, query, stroke, summary, partial, original, upper, best, best_window)
         evaluated += count
+        size = min(2 * size, most)
     valid = best_window >= 0
     return best_window[valid], np.sqrt(best[valid]), np.array([len(rows), evaluated])
 
 
 @njit(cache=True)
-def _round(batch, points, project, query, stroke, summary, partial, original, seeded, upper, best, best_window):
+def _contains(ordered, value):
+    """Whether sorted ``ordered`` holds ``value``."""
+    at = np.searchsorted(ordered, value)
+    return at < len(ordered) and ordered[at] == value
+
+
+@njit(cache=True)
+def _round(batch, points, project, query, stroke, summary, partial, original, upper, best, best_window):
     """Evaluate candidates ``batch``: their upper bounds first lower the limit, then their exact distances."""
     k = len(best)
     curves, aligned = _curves(points, batch, project, query, stroke, summary[11], partial)
     for i in range(len(batch)):
         _push(upper, aligned[i])
-    found = _distances(curves, aligned, stroke, min(seeded[k - 1], upper[k - 1], best[k - 1]), partial)
+    found = _distances(curves, aligned, stroke, min(upper[k - 1], best[k - 1]), partial)
     for i in range(len(batch)):
         _insert(best, best_window, found[i], original[batch[i]])
 
