@@ -26,7 +26,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from dualmotion.compose.placement import parse_placement
-from dualmotion.errors import CameraError, DatabaseError
+from dualmotion.errors import CameraError, DatabaseError, StrokeError
 from dualmotion.sketch.bounds import stroke_heading
 from dualmotion.sketch.camera import Camera, project_points
 from dualmotion.sketch.candidates import ground_yaw, path_length
@@ -40,6 +40,9 @@ from dualmotion.sketch.threads import cores_for
 SPACES = ("screen", "ground")
 # Canvas coordinates beyond this are off any screen; clamping keeps shadows finite.
 FAR_PIXELS = 1e6
+# Metres from the origin a placement may reach (the HTTP API's bound): farther,
+# float32 positions would lose millimetres.
+WORLD = 1e4
 # Rough serial cost of bounding one window, for choosing how many cores a search uses.
 WINDOW_NS = 40.0
 
@@ -58,6 +61,9 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
         raise DatabaseError(f"unknown space {space!r}: choose one of {', '.join(SPACES)}")
     stroke_px = clean_stroke(points_px)
     start = camera.unproject_to_ground(stroke_px[:1])[0]
+    if np.abs(start).max() > WORLD:
+        raise StrokeError(f"the stroke starts at x = {start[0]:.0f} m, z = {start[2]:.0f} m on the ground, "
+                          f"beyond the {WORLD:.0f} m around the origin where characters can be placed")
     matrix = camera.view_projection @ placement_matrix(start)
     if space == "screen":
         found, distances = _search(global_candidates(db), True, projection_query(matrix, camera),
