@@ -25,10 +25,10 @@ from numba import njit
 def frechet_squared(p: np.ndarray, q: np.ndarray, limit: float, partial: bool) -> float:
     """Squared discrete Fréchet distance of ``p (n, 2)`` and ``q (m, 2)``, or ``inf`` if it exceeds ``limit``.
 
-    ``limit`` is squared too; pass ``np.inf`` for the exact value. Only cells
-    within the limit are computed: a cell above it cannot be on a coupling
-    within it, so each row is the run of columns its live neighbours reach
-    (a band along the diagonal for curves that match).
+    ``limit`` is squared too; pass ``np.inf`` for the exact value. A cell
+    above the limit cannot be on a coupling within it, so each row is
+    computed only from its first to its last column within the limit (a band
+    along the diagonal for curves that match).
     """
     n, m = p.shape[0], q.shape[0]
     previous = np.empty(m)
@@ -40,25 +40,25 @@ def frechet_squared(p: np.ndarray, q: np.ndarray, limit: float, partial: bool) -
             break
         previous[j], high = c, j
     for i in range(1, n):
-        if high < 0:
+        if high < low:
             return np.inf
         px, py = p[i, 0], p[i, 1]
-        next_low, next_high = -1, -1
-        # Columns low..high: the row above is known there (dead cells hold inf).
+        # Columns low..high: the row above is known there. A cell above the
+        # limit keeps its value: it can only be the smallest of three if all
+        # three are above the limit, and then so is whatever it leads to.
         c = diagonal = np.inf
         for j in range(low, high + 1):
             up = previous[j]
             reach = min(min(up, diagonal), c)
             d = (px - q[j, 0]) ** 2 + (py - q[j, 1]) ** 2
             c = reach if reach > d else d
-            if c > limit:
-                c = np.inf
-            else:
-                if next_low < 0:
-                    next_low = j
-                next_high = j
             current[j] = c
             diagonal = up
+        next_low, next_high = low, high
+        while next_low <= high and current[next_low] > limit:
+            next_low += 1
+        while next_high >= next_low and current[next_high] > limit:
+            next_high -= 1
         # Beyond high only the diagonal (once) and the cell to the left can reach.
         reach = min(diagonal, c)
         for j in range(high + 1, m):
@@ -68,14 +68,12 @@ def frechet_squared(p: np.ndarray, q: np.ndarray, limit: float, partial: bool) -
             c = reach if reach > d else d
             if c > limit:
                 break
-            if next_low < 0:
-                next_low = j
-            current[j] = c
+            current[j] = reach = c
             next_high = j
-            reach = c
+            next_low = min(next_low, j)
         low, high = next_low, next_high
         previous, current = current, previous
-    if high < 0:
+    if high < low:
         return np.inf
     if partial:
         return previous[low:high + 1].min()

@@ -63,8 +63,11 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     size = max(k, min(len(points) // FIRST_SHARE, FIRST_ROUND))
     seed_rows = _rows_of(leaf_start, _smallest(leaf_bound, size // LEAF + 2))
     seed_bound = _bounds(features, seed_rows, project, query, summary, partial)
-    first = np.sort(seed_rows[_smallest(seed_bound, size)])
-    _round(first, points, project, query, stroke, summary, partial, original, upper, best, best_window)
+    chosen = _smallest(seed_bound, size)
+    chosen = chosen[np.argsort(seed_rows[chosen])]  # by row, to look rows up later
+    first = seed_rows[chosen]
+    _round(first, seed_bound[chosen], points, project, query, stroke, summary, partial, original, upper, best,
+           best_window)
     limit = min(upper[k - 1], best[k - 1])
     rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= limit)[0])
     bound = _bounds(features, rows, project, query, summary, partial)
@@ -77,6 +80,7 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     most = max(k, ROUND)
     evaluated, position, size = len(first), 0, k if ordered else most
     batch = np.empty(most, dtype=np.int64)
+    batch_bound = np.empty(most)
     while position < len(rows):
         limit = min(upper[k - 1], best[k - 1])
         count = 0
@@ -86,10 +90,11 @@ def search(points, features, leaf_features, leaf_start, original, project, query
                 position = len(rows)
                 break
             if bound[at] <= limit and bound[at] < np.inf and not _contains(first, rows[at]):
-                batch[count] = rows[at]
+                batch[count], batch_bound[count] = rows[at], bound[at]
                 count += 1
             position += 1
-        _round(batch[:count], points, project, query, stroke, summary, partial, original, upper, best, best_window)
+        _round(batch[:count], batch_bound[:count], points, project, query, stroke, summary, partial, original,
+               upper, best, best_window)
         evaluated += count
         size = min(2 * size, most)
     valid = best_window >= 0
@@ -104,13 +109,18 @@ def _contains(ordered, value):
 
 
 @njit(cache=True)
-def _round(batch, points, project, query, stroke, summary, partial, original, upper, best, best_window):
-    """Evaluate candidates ``batch``: their upper bounds first lower the limit, then their exact distances."""
+def _round(batch, bound, points, project, query, stroke, summary, partial, original, upper, best, best_window):
+    """Evaluate candidates ``batch`` (lower bounds ``bound``): their upper bounds first lower the limit,
+    then the exact distances of those whose lower bound stays within it."""
     k = len(best)
     curves, aligned = _curves(points, batch, project, query, stroke, summary[11], partial)
     for i in range(len(batch)):
         _push(upper, aligned[i])
-    found = _distances(curves, aligned, stroke, min(upper[k - 1], best[k - 1]), partial)
+    limit = min(upper[k - 1], best[k - 1])
+    for i in range(len(batch)):
+        if bound[i] > limit:
+            aligned[i] = np.inf  # cannot be among the best: no distance needed
+    found = _distances(curves, aligned, stroke, limit, partial)
     for i in range(len(batch)):
         _insert(best, best_window, found[i], original[batch[i]])
 
