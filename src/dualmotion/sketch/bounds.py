@@ -80,12 +80,6 @@ def summarise(stroke, project, query):
 
 
 @njit(cache=True)
-def stroke_heading(stroke) -> float:
-    """The stroke's direction on the ground (see :mod:`dualmotion.sketch.turn`)."""
-    return heading_of(stroke - stroke[0], stroke.shape[0] - 1)
-
-
-@njit(cache=True)
 def lower_bound(f, project, query, summary, partial) -> float:
     """Squared lower bound for features ``f`` of a window or a leaf (``inf``: no candidate)."""
     bound = _projected(f, query, summary, partial) if project else _ground(f, query, summary, partial)
@@ -112,8 +106,7 @@ def turned_prefix_bound(path, f, summary) -> float:
     for corner in range(4):
         x, z = turn_ground(f[8 + 4 * (corner & 1)], f[10 + 4 * (corner >> 1)], turn)
         x0, x1, z0, z1 = min(x0, x), max(x1, x), min(z0, z), max(z1, z)
-    gap = max(max(summary[6] - x1, x0 - summary[4]), max(summary[7] - z1, z0 - summary[5]))
-    return _shrink(max(gap, 0.0) ** 2, summary[9])
+    return _shrink(_sticks_out(summary, x0, z0, x1, z1), summary[9])
 
 
 @njit(cache=True)
@@ -126,8 +119,7 @@ def _projected(f, query, summary, partial):
         if seen == 0 or (part == 1 and partial):
             continue
         if part == 2:
-            gap = max(max(summary[6] - x1, x0 - summary[4]), max(summary[7] - y1, y0 - summary[5]))
-            bound = max(bound, max(gap, 0.0) ** 2)
+            bound = max(bound, _sticks_out(summary, x0, y0, x1, y1))
         else:
             bound = max(bound, _to_box(summary[2 * part], summary[2 * part + 1], x0, y0, x1, y1))
     return bound
@@ -148,6 +140,13 @@ def _ground(f, query, summary, partial):
     if not partial:
         bound = max(bound, _to_box(summary[2], summary[3], f[last], f[last + 2], f[last + 1], f[last + 3]))
     return bound
+
+
+@njit(cache=True)
+def _sticks_out(summary, x0, y0, x1, y1):
+    """Squared: how far the stroke's box sticks out of the box ``[x0, x1] x [y0, y1]``."""
+    gap = max(max(summary[6] - x1, x0 - summary[4]), max(summary[7] - y1, y0 - summary[5]))
+    return max(gap, 0.0) ** 2
 
 
 @njit(cache=True)

@@ -32,8 +32,8 @@ class Camera:
     >>> pixels, in_front = camera.project([[0.0, 0.0, 0.0]])
     >>> pixels.round(6).tolist(), in_front.tolist()
     ([[640.0, 400.0]], [True])
-    >>> camera.unproject_to_ground(pixels).round(6).tolist()
-    [[0.0, 0.0, 0.0]]
+    >>> camera.unproject_to_ground([[640.0, 600.0]]).round(3).tolist()
+    [[0.0, 0.0, 2.385]]
     """
 
     view_projection: np.ndarray

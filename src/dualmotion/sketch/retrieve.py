@@ -27,7 +27,6 @@ from scipy.spatial.transform import Rotation
 
 from dualmotion.compose.placement import parse_placement
 from dualmotion.errors import CameraError, DatabaseError, StrokeError
-from dualmotion.sketch.bounds import stroke_heading
 from dualmotion.sketch.camera import Camera, project_points
 from dualmotion.sketch.candidates import ground_yaw, path_length
 from dualmotion.sketch.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
@@ -36,6 +35,7 @@ from dualmotion.sketch.match import Match
 from dualmotion.sketch.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
 from dualmotion.sketch.threads import cores_for
+from dualmotion.sketch.turn import heading_of
 
 SPACES = ("screen", "ground")
 # Canvas coordinates beyond this are off any screen; clamping keeps shadows finite.
@@ -130,7 +130,7 @@ def ground_query(stroke: np.ndarray, partial: bool, turn: bool) -> np.ndarray:
     """The search's query vector for ground candidates placed at the start of ``stroke`` (metres),
     turned to its heading over the stroke's length (partial) or over their own (full)."""
     reach = path_length(stroke) if partial else np.inf
-    return np.array([stroke[0, 0], stroke[0, 1], stroke_heading(stroke), reach, float(bool(turn))])
+    return np.array([stroke[0, 0], stroke[0, 1], heading_of(stroke, len(stroke) - 1), reach, float(bool(turn))])
 
 
 def placement_matrix(translation: np.ndarray, turn: np.ndarray | None = None) -> np.ndarray:

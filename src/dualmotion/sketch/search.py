@@ -44,7 +44,7 @@ ROUND = 256
 @njit(cache=True)
 def search(points, features, leaf_features, leaf_start, original, project, query, stroke, k, partial):
     """Database indices and distances of the ``k`` best candidates, best first (fewer if fewer are valid),
-    and how many windows were bounded one by one and how many evaluated.
+    and how many windows were bounded one by one and how many built as curves.
 
     ``points``, ``features``, ``leaf_features``, ``leaf_start`` and
     ``original`` are a :class:`~dualmotion.sketch.index.Candidates`;
@@ -53,32 +53,48 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     ``partial`` matches the stroke to the best prefix of each candidate.
     """
     summary = summarise(stroke, project, query)
+    how = (points, project, query, stroke, summary, partial)
     leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial)
     best = np.full(k, np.inf)
     best_window = np.full(k, -1, dtype=np.int64)
     # Each window is in one round, so the rounds' upper bounds are of distinct windows.
     upper = np.full(k, np.inf)
-    # First round: the smallest bounds in the leaves with the smallest bounds,
-    # evaluated to bring the limit down before any other window is looked at.
-    size = max(k, min(len(points) // FIRST_SHARE, FIRST_ROUND))
-    seed_rows = _rows_of(leaf_start, _smallest(leaf_bound, size // LEAF + 2))
-    seed_bound = _bounds(features, seed_rows, project, query, summary, partial)
-    chosen = _smallest(seed_bound, size)
-    chosen = chosen[np.argsort(seed_rows[chosen])]  # by row, to look rows up later
-    first = seed_rows[chosen]
-    _round(first, seed_bound[chosen], points, project, query, stroke, summary, partial, original, upper, best,
-           best_window)
+    found = (original, upper, best, best_window)
+    first = _first_round(features, leaf_bound, leaf_start, how, found)
     limit = min(upper[k - 1], best[k - 1])
     rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= limit)[0])
     bound = _bounds(features, rows, project, query, summary, partial)
     if not project and query[4] != 0 and partial:
         _tighten_turned(points, features, rows, bound, limit, summary)
-    # The rest by increasing bound when few enough to sort, else in leaf order;
-    # each skipped if its bound exceeds the limit by its turn.
+    built = len(first) + _other_rounds(rows, bound, first, how, found)
+    valid = best_window >= 0
+    return best_window[valid], np.sqrt(best[valid]), np.array([len(rows), built])
+
+
+@njit(cache=True)
+def _first_round(features, leaf_bound, leaf_start, how, found):
+    """Evaluate the windows with the smallest bounds in the leaves with the smallest bounds, to bring
+    the limit down before any other window is looked at; their rows, sorted."""
+    points, project, query, stroke, summary, partial = how
+    size = max(len(found[2]), min(len(points) // FIRST_SHARE, FIRST_ROUND))
+    rows = _rows_of(leaf_start, _smallest(leaf_bound, size // LEAF + 2))
+    bound = _bounds(features, rows, project, query, summary, partial)
+    chosen = _smallest(bound, size)
+    chosen = chosen[np.argsort(rows[chosen])]
+    _round(rows[chosen], bound[chosen], how, found)
+    return rows[chosen]
+
+
+@njit(cache=True)
+def _other_rounds(rows, bound, done, how, found):
+    """Evaluate ``rows`` but those ``done`` (sorted), by increasing bound when few enough to sort,
+    else in leaf order, each skipped if its bound exceeds the limit by its turn; how many were built."""
+    _, upper, best, _ = found
+    k = len(best)
     ordered = len(rows) <= SORTED
     order = np.argsort(bound) if ordered else np.arange(len(rows))
     most = max(k, ROUND)
-    evaluated, position, size = len(first), 0, k if ordered else most
+    built, position, size = 0, 0, k if ordered else most
     batch = np.empty(most, dtype=np.int64)
     batch_bound = np.empty(most)
     while position < len(rows):
@@ -89,16 +105,14 @@ def search(points, features, leaf_features, leaf_start, original, project, query
             if ordered and bound[at] > limit:
                 position = len(rows)
                 break
-            if bound[at] <= limit and bound[at] < np.inf and not _contains(first, rows[at]):
+            if bound[at] <= limit and bound[at] < np.inf and not _contains(done, rows[at]):
                 batch[count], batch_bound[count] = rows[at], bound[at]
                 count += 1
             position += 1
-        _round(batch[:count], batch_bound[:count], points, project, query, stroke, summary, partial, original,
-               upper, best, best_window)
-        evaluated += count
+        _round(batch[:count], batch_bound[:count], how, found)
+        built += count
         size = min(2 * size, most)
-    valid = best_window >= 0
-    return best_window[valid], np.sqrt(best[valid]), np.array([len(rows), evaluated])
+    return built
 
 
 @njit(cache=True)
@@ -109,9 +123,11 @@ def _contains(ordered, value):
 
 
 @njit(cache=True)
-def _round(batch, bound, points, project, query, stroke, summary, partial, original, upper, best, best_window):
+def _round(batch, bound, how, found):
     """Evaluate candidates ``batch`` (lower bounds ``bound``): their upper bounds first lower the limit,
-    then the exact distances of those whose lower bound stays within it."""
+    then the exact distances of those whose lower bound stays within it go into the top k."""
+    points, project, query, stroke, summary, partial = how
+    original, upper, best, best_window = found
     k = len(best)
     curves, aligned = _curves(points, batch, project, query, stroke, summary[11], partial)
     for i in range(len(batch)):
@@ -120,9 +136,9 @@ def _round(batch, bound, points, project, query, stroke, summary, partial, origi
     for i in range(len(batch)):
         if bound[i] > limit:
             aligned[i] = np.inf  # cannot be among the best: no distance needed
-    found = _distances(curves, aligned, stroke, limit, partial)
+    distances = _distances(curves, aligned, stroke, limit, partial)
     for i in range(len(batch)):
-        _insert(best, best_window, found[i], original[batch[i]])
+        _insert(best, best_window, distances[i], original[batch[i]])
 
 
 @njit(parallel=True, cache=True)
