@@ -132,8 +132,9 @@ def latencies(db, stage: str, strokes, partial=False) -> np.ndarray:
 
 
 def pruned(db, stage: str, strokes) -> tuple[float, float]:
-    """Mean shares of windows skipped with their leaf, and skipped by any bound (never evaluated)."""
-    leaf, evaluated = [], []
+    """Mean shares of windows skipped with their leaf, and skipped by any bound (never made a curve):
+    the search run as the queries run it, for its counts."""
+    leaf, skipped = [], []
     for points, camera in strokes:
         stroke_px = clean_stroke(points)
         if stage == "local":
@@ -148,14 +149,14 @@ def pruned(db, stage: str, strokes) -> tuple[float, float]:
             candidates, project = ground_candidates(db), False
             stroke = resample(camera.unproject_to_ground(stroke_px)[:, [0, 2]], N_SAMPLES)
             query = ground_query(stroke, False, True)
-        *_, (bounded, done) = search(candidates.points, candidates.features, candidates.leaf_features,
-                                     candidates.leaf_start, candidates.original, project, query, stroke, K, False)
+        *_, (bounded, built) = search(candidates.points, candidates.features, candidates.leaf_features,
+                                      candidates.leaf_start, candidates.original, project, query, stroke, K, False)
         leaf.append(1 - bounded / len(candidates.points))
-        evaluated.append(1 - done / len(candidates.points))
-    return float(np.mean(leaf)), float(np.mean(evaluated))
+        skipped.append(1 - built / len(candidates.points))
+    return float(np.mean(leaf)), float(np.mean(skipped))
 
 
-def naive_query(db, points, camera, stage: str) -> list[int]:
+def naive_query(db, points, camera, stage: str) -> list[str]:
     """The paper's loop: every window projected, resampled and compared in pure Python, then sorted."""
     stroke_px = clean_stroke(points)
     stroke = resample(stroke_px, N_SAMPLES).tolist()
@@ -170,7 +171,7 @@ def naive_query(db, points, camera, stage: str) -> list[int]:
         pixels, in_front = camera.project(world + offset)
         if in_front.all():
             scores.append((frechet_reference(stroke, resample(pixels, N_SAMPLES)), w))
-    return [w for _, w in sorted(scores)[:K]]
+    return [db.window_ids[w] for _, w in sorted(scores)[:K]]
 
 
 def run(out_dir: Path) -> None:
@@ -184,6 +185,7 @@ def run(out_dir: Path) -> None:
             "(c) default x10": Windows(db, every, 10, rng),
             "(c) default x100": Windows(db, every, 100, rng)}
     figures = {"queries": QUERIES, "k": K, "local_limb": LOCAL_LIMB, "sets": {}, "naive": {}, "partial": {}}
+    print("latency per query; windows skipped with their leaf, and skipped by some bound (never compared)")
     print(f"{'windows':<24} {'stage':<14} {'count':>8} {'p50 ms':>8} {'p95 ms':>8} {'leaf-cut':>9} {'pruned':>8}")
     for name, windows in sets.items():
         figures["sets"][name] = {"windows": windows.n_windows}
@@ -199,16 +201,17 @@ def run(out_dir: Path) -> None:
     print(f"\nnaive reference on (a), {K} best of 55 windows:")
     for stage in ("global screen", "local"):
         strokes = STAGES[stage][0](small, np.random.default_rng(9), 5)
-        naive = []
+        naive, agree = [], True
         for points, camera in strokes:
             start = time.perf_counter()
-            naive_query(small, points, camera, stage)
+            windows = naive_query(small, points, camera, stage)
             naive.append((time.perf_counter() - start) * 1000)
+            agree &= windows == [m.window for m in STAGES[stage][1](small, points, camera, False)]
         fast = figures["sets"]["(a) 55 distinct clips"][stage]["p50_ms"]
         figures["naive"][stage] = {"naive_ms": float(np.median(naive)), "fast_p50_ms": fast,
-                                   "speed_up": float(np.median(naive) / fast)}
+                                   "speed_up": float(np.median(naive) / fast), "same_windows": agree}
         print(f"  {stage:<14} naive {np.median(naive):8.1f} ms   fast {fast:.3f} ms   "
-              f"speed-up {np.median(naive) / fast:,.0f}x")
+              f"speed-up {np.median(naive) / fast:,.0f}x   same {K} windows: {'yes' if agree else 'NO'}")
     growth = {stage: figures["sets"]["(c) default x100"][stage]["p50_ms"]
               / figures["sets"]["(b) default database"][stage]["p50_ms"] for stage in STAGES}
     figures["growth_1x_to_100x"] = growth
