@@ -100,3 +100,24 @@ def test_other_mistakes(capsys, tmp_path):
     assert code == 1 and "unknown window '01_01@5'" in err
     code, _, err = run(capsys, "query", "--stage", "global", "-k", 0, "--stroke", stroke_file)
     assert code == 1 and "at least 1" in err
+
+
+def test_a_small_database_of_another_skeleton(capsys, tmp_path, mocap):
+    """--db: a database built from Bandai Namco BVH (22 joints, 30 fps), queried back by trajectory."""
+    clips = mocap / "bandai-namco" / "dataset-1"
+    db_file = tmp_path / "small.dmdb"
+    code, _, _ = run(capsys, "db", "build", clips / "dataset-1_walk_normal_001.bvh.gz",
+                     clips / "dataset-1_bye_normal_001.bvh.gz", "-o", db_file)
+    assert code == 0
+    camera_file = write(tmp_path, "camera.json", {"points": [[640, 420], [650, 420]], "camera": EYE_CAMERA})
+    for stage, limb in (("global", None), ("local", "right_hand")):
+        limb_args = ["--limb", limb] if limb else []
+        code, out, _ = run(capsys, "trajectory", "--db", db_file, "--window", "dataset-1_bye_normal_001@10",
+                           "--stage", stage, *limb_args, "--stroke-camera", camera_file, "--json")
+        assert code == 0
+        stroke_file = write(tmp_path, f"{stage}.json", out)
+        code, out, _ = run(capsys, "query", "--db", db_file, "--stage", stage, *limb_args, "--stroke", stroke_file,
+                           "-k", 50, "--json")
+        matches = json.loads(out)
+        assert matches[0]["window"] == "dataset-1_bye_normal_001@10" and matches[0]["distance"] < 1e-6
+        assert len(matches) == len({m["window"] for m in matches}) < 50  # every window of the small database
