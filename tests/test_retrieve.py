@@ -16,6 +16,8 @@ from dualmotion.errors import CameraError, CompositionError, DatabaseError, Stro
 from dualmotion.motion.mass import centre_of_mass
 from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
 from dualmotion.sketch.index import global_candidates, ground_candidates
+from dualmotion.sketch.stroke import resample
+from dualmotion.sketch.turn import heading_of, turn_ground
 
 CAMERA = Orbit((0.0, 0.0, 0.0), 0.6, 0.7, 7.0).camera(1280, 800)
 LOCAL = local_camera(2.5, 0.4, 0.3, 800, 600)
@@ -168,3 +170,15 @@ def test_a_stroke_starting_beyond_the_world_is_refused(db):
     for space in ("screen", "ground"):
         with pytest.raises(StrokeError, match="x = 10005 m, z = 1 m on the ground, beyond the 10000 m"):
             query_global(db, [[640, 400], [700, 380], [760, 350]], far, space=space)
+
+
+def test_directions_and_turns_follow_the_body_frame():
+    yaw = 0.8
+    x, z = turn_ground(0.3, -1.2, yaw)
+    assert [x, 0.0, z] == pytest.approx(Rotation.from_rotvec([0, yaw, 0]).apply([0.3, 0.0, -1.2]))
+    assert heading_of(np.array([[0.0, 0.0], [0.0, 1.0]]), 1) == 0.0  # along +Z
+    assert heading_of(np.array([[1.0, 1.0], [2.0, 1.0], [3.0, 1.0]]), 2) == pytest.approx(math.pi / 2)  # +X
+    # a loop back to its start still has a direction: toward its middle
+    square = np.array([[0.0, 0.0], [1, 0], [1, 1], [0, 1], [0, 0]])
+    assert heading_of(resample(square, 64), 63) == pytest.approx(math.pi / 4, abs=0.05)
+    assert heading_of(np.zeros((5, 2)), 4) == 0.0  # no direction: +Z
