@@ -35,9 +35,7 @@ from dualmotion.database.storage import write_dmdb
 from dualmotion.database.tpose import drop_leading_tpose
 from dualmotion.errors import DatabaseError, ProfileError
 from dualmotion.io import read_motion
-from dualmotion.motion.body_frame import heading, to_body_frame
-from dualmotion.motion.kinematics import forward_kinematics
-from dualmotion.motion.mass import centre_of_mass
+from dualmotion.motion.body_paths import body_paths
 from dualmotion.motion.profile import detect_profile
 from dualmotion.motion.resample import resample
 
@@ -129,18 +127,15 @@ def _clip_data(motion, path: Path, mapping: dict[str, str] | None) -> tuple[dict
         profile = detect_profile(skeleton, mapping)
     except ProfileError as error:
         raise ProfileError(f"{path}: {error}") from None
-    positions, world = forward_kinematics(skeleton.parents, motion.translations, motion.rotations)
-    floor = floor_height(positions, profile)
-    positions[..., 1] -= floor
+    paths = body_paths(motion, profile)
+    floor = floor_height(paths.positions, profile)
     translations = motion.translations.copy()
     translations[:, 0, 1] -= floor
-    com = centre_of_mass(positions, profile)
-    yaw = heading(world, profile, skeleton)
-    limbs = np.stack([to_body_frame(positions[:, profile.joint(limb)], com, yaw) for limb in LIMBS], axis=1)
+    com = paths.com - [0.0, floor, 0.0]  # heading and body-frame limbs do not see the floor
     still = np.abs(translations - skeleton.offsets).max(axis=(0, 2)) <= TRANSLATION_TOLERANCE
     moving = [0] + [j for j in range(1, len(skeleton)) if not still[j]]
     data = {
-        "com": com.astype(np.float32), "heading": yaw.astype(np.float32), "limbs": limbs.astype(np.float32),
+        "com": com.astype(np.float32), "heading": paths.heading.astype(np.float32), "limbs": paths.limbs.astype(np.float32),
         "rotations": np.round(motion.rotations.reshape(-1, 4) * QUATERNION_SCALE).astype(np.int16),
         "translations": translations[:, moving].reshape(-1, 3).astype(np.float32),
     }

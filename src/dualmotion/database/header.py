@@ -17,8 +17,8 @@ import numpy as np
 from dualmotion.errors import ProfileError
 from dualmotion.motion.profile import SkeletonProfile, detect_profile
 from dualmotion.motion.skeleton import Skeleton
+from dualmotion.motion.body_paths import LIMBS
 
-LIMBS = ("head", "left_hand", "right_hand")
 # name: (dtype, trailing shape) of every stored array.
 KINDS = {str: "text", list: "a list", dict: "a JSON object"}
 ARRAYS = {

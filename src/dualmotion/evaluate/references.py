@@ -24,9 +24,7 @@ import numpy as np
 from dualmotion.compose import Design, compose
 from dualmotion.database import Database
 from dualmotion.errors import DatabaseError
-from dualmotion.motion.body_frame import heading, to_body_frame
-from dualmotion.motion.kinematics import forward_kinematics
-from dualmotion.motion.mass import centre_of_mass
+from dualmotion.motion.body_paths import LIMBS, body_paths
 from dualmotion.motion.motion import Motion
 
 
@@ -113,8 +111,7 @@ def _reference(db: Database, name: str, recipe: Recipe, body: int, donor: int) -
     design = Design(db.window_ids[body], limbs={recipe.limb: db.window_ids[donor]})
     motion = compose(db, design)
     profile = db.profile_of(body)
-    positions, world = forward_kinematics(motion.skeleton.parents, motion.translations, motion.rotations)
-    com = centre_of_mass(positions, profile)
-    limb_world = positions[:, profile.joint(recipe.limb)]
-    limb_body = to_body_frame(limb_world, com, heading(world, profile, motion.skeleton))
-    return Reference(name, recipe, design, motion, com, limb_world, limb_body)
+    paths = body_paths(motion, profile)
+    limb_world = paths.positions[:, profile.joint(recipe.limb)]
+    limb_body = paths.limbs[:, LIMBS.index(recipe.limb)]
+    return Reference(name, recipe, design, motion, paths.com, limb_world, limb_body)

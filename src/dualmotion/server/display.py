@@ -12,10 +12,8 @@ import json
 import numpy as np
 from fastapi.responses import Response
 
-from dualmotion.database import LIMBS
-from dualmotion.motion.body_frame import heading, to_body_frame
-from dualmotion.motion.kinematics import forward_kinematics
-from dualmotion.motion.mass import centre_of_mass
+from dualmotion.motion.body_paths import LIMBS
+from dualmotion.motion.body_paths import body_paths
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.profile import SkeletonProfile
 
@@ -30,19 +28,16 @@ def display_motion(motion: Motion, profile: SkeletonProfile) -> dict:
     (100, 31, 100)
     """
     skeleton = motion.skeleton
-    positions, world = forward_kinematics(skeleton.parents, motion.translations, motion.rotations)
-    com = centre_of_mass(positions, profile)
-    yaw = heading(world, profile, skeleton)
-    limbs = {limb: to_body_frame(positions[:, getattr(profile, limb)], com, yaw) for limb in LIMBS}
+    paths = body_paths(motion, profile)
     return {
         "fps": motion.fps,
         "frames": motion.n_frames,
         "names": list(skeleton.names),
         "parents": skeleton.parents.tolist(),
-        "positions": _rounded(positions),
-        "com": _rounded(com),
-        "heading": _rounded(yaw),
-        "limbs": {limb: _rounded(path) for limb, path in limbs.items()},
+        "positions": _rounded(paths.positions),
+        "com": _rounded(paths.com),
+        "heading": _rounded(paths.heading),
+        "limbs": {limb: _rounded(paths.limbs[:, i]) for i, limb in enumerate(LIMBS)},
     }
 
 
