@@ -161,11 +161,9 @@ def test_a_camera_looking_away_from_everything_is_refused_or_answered(client, st
                         200, 422)
 
 
-@pytest.mark.xfail(strict=True, reason="sketch.query_global places its matches where the stroke starts on the "
-                                       "ground, however far; the API's Placement allows 1e4 m, so the answer fails "
-                                       "its own response model: a 500 (found by fuzzing the API with schemathesis)")
 def test_a_stroke_drawn_ten_kilometres_away_is_refused_not_a_500(client):
-    # The camera panned 10 km along x, looking down at the ground as usual.
+    # The camera panned 10 km along x, looking down at the ground as usual. Found by schemathesis:
+    # matches placed there broke the API's own Placement bound and answered 500.
     far = Camera.look_at(eye=[10_005, 6, 7], target=[10_005, 0, 1.5], up=[0, 1, 0], fov_deg=50, width=1280, height=800)
     camera = {"view_projection": far.elements(), "width": 1280, "height": 800}
     for space in ("screen", "ground"):
