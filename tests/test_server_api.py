@@ -195,6 +195,22 @@ def test_design_steps_undo_redo_camera_and_conflict(client, db):
     assert listed[0] == {k: d[k] for k in ("id", "name", "created", "updated", "revision")}
 
 
+def test_garbage_states_are_not_stored(client, db):
+    d = new_design(client)
+    good = state_with_global(db, 5)
+    unknown = {**good, "global": {**good["global"], "window": "nope@0"}}
+    bad_mode = {**good, "mode": "three-stage"}
+    extra = {**good, "secret": 1}
+    nan_camera = {**good, "camera_state": {"zoom": float("nan")}}
+    for state, status, says in [(unknown, 404, "nope@0"), (bad_mode, 422, "state.mode"),
+                                (extra, 422, "state.secret"), (nan_camera, 422, "camera_state")]:
+        body = json.dumps({"base_revision": 0, "label": "x", "state": state})
+        response = client.post(f"/api/designs/{d['id']}/steps", content=body,
+                               headers={"content-type": "application/json"})
+        assert response.status_code == status and says in response.json()["detail"]
+    assert client.get(f"/api/designs/{d['id']}").json() == d
+
+
 def test_designs_persist_across_a_new_app_on_the_same_file(db, tmp_path):
     path = tmp_path / "designs.sqlite"
     with TestClient(create_app(db, path)) as first:

@@ -76,29 +76,26 @@ class Match(Strict):
 Matches = Annotated[list[Match], Field(max_length=MAX_MATCHES)]
 
 
-class GlobalQuery(Strict):
+class StrokeQuery(Strict):
+    """What every query has: the stroke in canvas pixels, the camera it was drawn with, how many matches."""
+
     points: QueryStroke
     camera: Camera
+    k: Rank = 5
+    partial: bool = Field(False, description="match the stroke against the best prefix of each path")
+
+
+class GlobalQuery(StrokeQuery):
     space: Space = "screen"
-    k: Rank = 5
-    partial: bool = False
 
 
-class LocalQuery(Strict):
+class LocalQuery(StrokeQuery):
     limb: Limb
-    points: QueryStroke
-    camera: Camera
-    k: Rank = 5
-    partial: bool = False
 
 
-class OneStageLimbQuery(Strict):
+class OneStageLimbQuery(StrokeQuery):
     limb: Limb
-    points: QueryStroke
-    camera: Camera
     placement: Placement
-    k: Rank = 5
-    partial: bool = False
 
 
 class QueryResult(BaseModel):
