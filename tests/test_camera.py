@@ -104,6 +104,13 @@ def test_ray_above_the_horizon_is_named():
         camera.unproject_to_ground([[400, 300]])  # parallel to the ground
 
 
+def test_ray_through_the_eye_plane_is_a_miss_not_a_crash():
+    # An invertible matrix whose near-plane point of this pixel sits at w = 0 (found by the browser tests).
+    camera = Camera.from_matrix([1.2, 0, 0, 0, 0, 1.6, 0, 0, 0, 0, -1, -1, 0, -1, -0.1, 8], 1280, 800)
+    with pytest.raises(StrokeError, match="stroke point 0"):
+        camera.unproject_to_ground([[600, 500], [640, 480]])
+
+
 @pytest.mark.parametrize("elements, message", [
     ([0.0] * 16, "singular"),
     (np.diag([1.0, 1.0, 0.0, 1.0]).ravel().tolist(), "singular"),

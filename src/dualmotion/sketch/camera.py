@@ -153,7 +153,9 @@ class Camera:
         return hits
 
 
-@njit(cache=True)
+# A ray or point at w = 0 (on the eye's plane) divides by zero: let it give inf, which
+# the callers treat as a miss, rather than a ZeroDivisionError.
+@njit(cache=True, error_model="numpy")
 def cast_to_ground(inverse, m, width, height, pixels, hits):
     """Fill ``hits (N, 3)`` with where rays through ``pixels`` meet ``y = 0``; the first miss's index, or -1."""
     for i in range(pixels.shape[0]):
@@ -178,7 +180,7 @@ def cast_to_ground(inverse, m, width, height, pixels, hits):
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def project_point(m, width, height, x, y, z):
     """Canvas pixel ``(x_px, y_px)`` and clip ``w`` of world point ``(x, y, z)`` through matrix ``m``.
 
@@ -191,7 +193,7 @@ def project_point(m, width, height, x, y, z):
     return (cx / cw + 1.0) * 0.5 * width, (1.0 - cy / cw) * 0.5 * height, cw
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def project_points(m, width, height, points, pixels, w):
     """Fill ``pixels (N, 2)`` and clip ``w (N,)`` for ``points (N, 3)``."""
     for i in range(points.shape[0]):
