@@ -78,6 +78,19 @@ def test_window_motion_has_display_shapes_and_applies_the_placement(client, db):
     assert np.allclose(placed["limbs"]["left_hand"], plain["limbs"]["left_hand"], atol=1e-4)
 
 
+def test_window_motion_shows_what_retrieval_searches(client, db):
+    """The page draws the very paths the queries match: the database's own limb paths, COM and heading."""
+    w = 1234
+    shown = client.get(f"/api/windows/{db.window_ids[w]}/motion", params={"x": 3.0, "z": 1.0, "yaw": 1.0}).json()
+    for limb in ("head", "left_hand", "right_hand"):
+        assert np.allclose(shown["limbs"][limb], db.limb_trajectories(limb)[w], atol=2e-4)
+    turn = np.angle(np.exp(1j * (np.array(shown["heading"]) - 1.0 - db.heading[db.window_rows()[w]])))
+    assert np.abs(turn).max() < 2e-4
+    x, z = db.global_trajectories()[w].T
+    placed = np.column_stack([x * math.cos(1) + z * math.sin(1), -x * math.sin(1) + z * math.cos(1)]) + [3.0, 1.0]
+    assert np.allclose(np.array(shown["com"])[:, [0, 2]], placed, atol=2e-4)
+
+
 @pytest.mark.parametrize("space", ["screen", "ground"])
 def test_global_query_finds_a_window_from_its_own_path(client, db, space):
     w = db.n_windows // 3

@@ -47,6 +47,7 @@ def url(sock: socket.socket) -> str:
 
 
 def serve(args: argparse.Namespace) -> int:
+    # Imported here, not at the top, so that every other command starts without the web stack.
     import uvicorn
 
     from dualmotion.database import Database
