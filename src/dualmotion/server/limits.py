@@ -15,7 +15,8 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 MB = 1024 * 1024
 # A motion file: CMU's longest clips are a few MB of BVH text, less gzipped.
 UPLOAD_LIMIT = 16 * MB
-# A JSON request: a design state with every stroke at its point limit fits easily.
+# A JSON request: the page's design states are tens of kB; this leaves room
+# for four strokes at the 10,000-point limit (about 1.5 MB).
 JSON_LIMIT = 4 * MB
 # What multipart framing adds around an uploaded file.
 MULTIPART_SLACK = 64 * 1024
