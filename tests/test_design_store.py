@@ -8,6 +8,8 @@ import threading
 
 import pytest
 
+from dualmotion.errors import DesignError
+from dualmotion.server import designs
 from dualmotion.server.designs import DesignStore, NoSuchStep, StaleRevision, UnknownDesign, default_path
 
 
@@ -152,6 +154,20 @@ def test_another_programs_sqlite_file_is_kept_aside_not_written(tmp_path):
     with sqlite3.connect(aside) as kept:
         assert kept.execute("SELECT n FROM invoices").fetchall() == [(42,)]
     kept.close()
+
+
+def test_a_file_locked_by_another_program_is_left_alone(tmp_path, monkeypatch):
+    path = tmp_path / "designs.sqlite"
+    DesignStore.open(path).close()
+    holder = sqlite3.connect(path, isolation_level=None)
+    holder.execute("PRAGMA locking_mode=EXCLUSIVE")
+    holder.execute("BEGIN EXCLUSIVE")
+    monkeypatch.setattr(designs, "BUSY_SECONDS", 0.1)
+    with pytest.raises(DesignError, match="locked by another program"):
+        DesignStore.open(path)
+    holder.close()
+    assert list(tmp_path.glob("*.corrupt-*")) == []
+    DesignStore.open(path).close()
 
 
 def test_default_path_follows_dualmotion_data(tmp_path, monkeypatch):

@@ -35,6 +35,8 @@ log = logging.getLogger("dualmotion.server")
 # 'DMDS' in the SQLite header tells our file from any other SQLite file.
 APPLICATION_ID = 0x444D4453
 SCHEMA_VERSION = 1
+# How long to wait for another writer (a second server on the same file) before giving up.
+BUSY_SECONDS = 5.0
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS designs (
@@ -90,7 +92,7 @@ def _now() -> str:
 
 def _connect(path: Path) -> sqlite3.Connection:
     """Open ``path`` as our store, creating it if empty; sqlite3.DatabaseError if it is not one."""
-    connection = sqlite3.connect(path, isolation_level=None, check_same_thread=False)
+    connection = sqlite3.connect(path, timeout=BUSY_SECONDS, isolation_level=None, check_same_thread=False)
     try:
         if connection.execute("PRAGMA quick_check").fetchone()[0] != "ok":
             raise sqlite3.DatabaseError("integrity check failed")
@@ -104,7 +106,6 @@ def _connect(path: Path) -> sqlite3.Connection:
         # acknowledged edit survives a power cut too, not just a crash.
         connection.execute("PRAGMA synchronous=FULL")
         connection.execute("PRAGMA foreign_keys=ON")
-        connection.execute("PRAGMA busy_timeout=5000")
         connection.executescript(SCHEMA)
         connection.execute(f"PRAGMA application_id={APPLICATION_ID}")
         connection.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
@@ -156,6 +157,9 @@ class DesignStore:
         except sqlite3.DatabaseError as error:
             if not path.exists():
                 raise DesignError(f"cannot create the designs database {path}: {error}") from None
+            if getattr(error, "sqlite_errorname", "") in ("SQLITE_BUSY", "SQLITE_LOCKED"):
+                # Busy is not broken: a healthy file in use elsewhere must never be moved aside.
+                raise DesignError(f"the designs database {path} is locked by another program: {error}") from None
             reason = error
         try:
             aside = _move_aside(path)
