@@ -14,27 +14,13 @@ import threading
 
 import numpy as np
 import pytest
-from fastapi.testclient import TestClient
 
-from dualmotion.database import Database
-from dualmotion.server import create_app
 from dualmotion.server.limits import JSON_LIMIT, UPLOAD_LIMIT
 from dualmotion.server.models import MAX_STROKE_POINTS
 from dualmotion.sketch import Camera
 
 CAMERA = Camera.look_at(eye=[0, 6, 7], target=[0, 0, 1.5], up=[0, 1, 0], fov_deg=50, width=1280, height=800)
 CAMERA_JSON = {"view_projection": CAMERA.elements(), "width": 1280, "height": 800}
-
-
-@pytest.fixture(scope="module")
-def db():
-    return Database.open_default()
-
-
-@pytest.fixture(scope="module")
-def client(db, tmp_path_factory):
-    with TestClient(create_app(db, tmp_path_factory.mktemp("designs") / "designs.sqlite")) as c:
-        yield c
 
 
 @pytest.fixture(scope="module")

@@ -19,12 +19,9 @@ from urllib.parse import quote
 
 import pytest
 import uvicorn
-from fastapi.testclient import TestClient
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dualmotion.database import Database
-from dualmotion.server import create_app
 from dualmotion.server.static import WEB_DIR
 
 HOSTILE_NAMES = [
@@ -33,22 +30,6 @@ HOSTILE_NAMES = [
 ]
 # Request inputs whose names would suggest the server opens what they name.
 PATH_LIKE = re.compile(r"path|file|dir|folder|url|uri|location", re.IGNORECASE)
-
-
-@pytest.fixture(scope="module")
-def db():
-    return Database.open_default()
-
-
-@pytest.fixture(scope="module")
-def app(db, tmp_path_factory):
-    return create_app(db, tmp_path_factory.mktemp("designs") / "designs.sqlite")
-
-
-@pytest.fixture(scope="module")
-def client(app):
-    with TestClient(app) as c:
-        yield c
 
 
 def input_names(schema: dict, node, seen: set[str]) -> list[tuple[str, dict]]:

@@ -11,7 +11,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from dualmotion.compose import place
-from dualmotion.database import LIMBS, Database
+from dualmotion.database import LIMBS
 from dualmotion.errors import CameraError, CompositionError, DatabaseError, StrokeError
 from dualmotion.motion.mass import centre_of_mass
 from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
@@ -22,11 +22,6 @@ from dualmotion.sketch.turn import heading_of, turn_ground
 CAMERA = Orbit((0.0, 0.0, 0.0), 0.6, 0.7, 7.0).camera(1280, 800)
 LOCAL = local_camera(2.5, 0.4, 0.3, 800, 600)
 WINDOWS = ["01_01@0", "14_06@180", "49_02@260", "135_04@0"]
-
-
-@pytest.fixture(scope="module")
-def db() -> Database:
-    return Database.open_default()
 
 
 def drawn(path_xz: np.ndarray, camera: Camera, yaw: float = 0.0, at=(0.0, 0.0)) -> np.ndarray:

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from dualmotion.database import LIMBS, Database
+from dualmotion.database import LIMBS
 from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
 from dualmotion.sketch.frechet import frechet, frechet_reference
 from dualmotion.sketch.candidates import path_length
@@ -22,11 +22,6 @@ from dualmotion.sketch.stroke import clean_stroke, resample
 from dualmotion.sketch.turn import heading_of, prefix_heading
 
 N = 64
-
-
-@pytest.fixture(scope="module")
-def db() -> Database:
-    return Database.open_default()
 
 
 def best_k(distances: np.ndarray, k: int) -> tuple[list[int], np.ndarray]:

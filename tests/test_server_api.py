@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from dualmotion.database import Database
 from dualmotion.io import parse_bvh
 from dualmotion.server import create_app
 from dualmotion.sketch import Camera
@@ -22,17 +21,6 @@ LOCAL_CAMERA = Camera.look_at(eye=[1.2, 0.6, 2.0], target=[0, 0.3, 0], up=[0, 1,
 
 def camera_json(camera: Camera) -> dict:
     return {"view_projection": [float(v) for v in camera.elements()], "width": 1280, "height": 800}
-
-
-@pytest.fixture(scope="module")
-def db():
-    return Database.open_default()
-
-
-@pytest.fixture(scope="module")
-def client(db, tmp_path_factory):
-    with TestClient(create_app(db, tmp_path_factory.mktemp("designs") / "designs.sqlite")) as c:
-        yield c
 
 
 def stroke_of_window(db, w: int) -> list:

@@ -8,23 +8,9 @@ from pathlib import Path
 from urllib.parse import unquote
 
 import pytest
-from fastapi.testclient import TestClient
 
-from dualmotion.database import Database
 from dualmotion.errors import DualMotionError
-from dualmotion.server import create_app
 from dualmotion.server.static import WEB_DIR, check_three
-
-
-@pytest.fixture(scope="module")
-def app(tmp_path_factory):
-    return create_app(Database.open_default(), tmp_path_factory.mktemp("designs") / "designs.sqlite")
-
-
-@pytest.fixture(scope="module")
-def client(app):
-    with TestClient(app) as c:
-        yield c
 
 
 def raw_get(app, raw_path: str) -> int:
