@@ -52,8 +52,11 @@ class Camera:
             inverse = np.linalg.inv(m)
         except np.linalg.LinAlgError:
             raise singular from None
-        # Frobenius norms overestimate the condition number, never underestimate it.
-        if not np.linalg.norm(m) * np.linalg.norm(inverse) < MAX_CONDITION:
+        # Frobenius norms overestimate the condition number, never underestimate it;
+        # a nearly singular matrix may overflow them to inf, which is just as refused.
+        with np.errstate(over="ignore", invalid="ignore"):
+            well_conditioned = np.linalg.norm(m) * np.linalg.norm(inverse) < MAX_CONDITION
+        if not well_conditioned:
             raise singular
         _check_canvas(self.width, self.height)
         object.__setattr__(self, "view_projection", m)
