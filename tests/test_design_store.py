@@ -93,6 +93,21 @@ def test_list_is_most_recently_edited_first(store):
     assert set(listed[0]) == {"id", "name", "created", "updated", "revision"}
 
 
+def test_a_reference_is_kept_replaced_and_deleted_with_its_design(store):
+    d = store.create("walk", state(0))
+    assert store.reference(d["id"]) is None
+    store.set_reference(d["id"], "a.bvh", b"\x1f\x8b first")
+    store.set_reference(d["id"], "b.bvh", b"second")
+    assert store.reference(d["id"]) == ("b.bvh", b"second")
+    assert store.get(d["id"]) == d  # not an undo step, no new revision
+    store.delete_reference(d["id"])
+    assert store.reference(d["id"]) is None
+    for call in (lambda: store.set_reference(99, "a.bvh", b"x"), lambda: store.reference(99),
+                 lambda: store.delete_reference(99)):
+        with pytest.raises(UnknownDesign, match="no design 99"):
+            call()
+
+
 def test_everything_survives_reopening_and_the_file_is_in_wal_mode(tmp_path):
     path = tmp_path / "sub" / "designs.sqlite"
     first = DesignStore.open(path)
@@ -100,10 +115,12 @@ def test_everything_survives_reopening_and_the_file_is_in_wal_mode(tmp_path):
     d = first.add_step(d["id"], 0, "one", state(1))
     d = first.add_step(d["id"], 1, "two", state(2))
     d = first.undo(d["id"])
+    first.set_reference(d["id"], "walk.bvh", b"HIERARCHY")
     # No close: what a crash leaves behind must be enough.
     second = DesignStore.open(path)
     assert second.get(d["id"]) == d
     assert second.redo(d["id"])["state"]["n"] == 2
+    assert second.reference(d["id"]) == ("walk.bvh", b"HIERARCHY")
     with sqlite3.connect(path) as raw:
         assert raw.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
     first.close()

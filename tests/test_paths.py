@@ -59,10 +59,10 @@ def test_no_request_input_is_a_path(client):
                        for name, prop in input_names(schema, operation.get("requestBody", {}), set())]
     assert len(inputs) > 20
     path_like = [(route, method, name) for route, method, name, prop in inputs if PATH_LIKE.search(name)]
-    # The one exception is the reference upload: its file's bytes, parsed in memory.
-    assert path_like == [("/api/reference", "post", "file")]
-    upload = [prop for route, _, name, prop in inputs if name == "file"][0]
-    assert upload.get("format") == "binary" or upload.get("contentMediaType") == "application/octet-stream"
+    # The one exception is the reference upload (shown, or kept with a design): its file's bytes, parsed in memory.
+    assert sorted(path_like) == [("/api/designs/{design_id}/reference", "put", "file"), ("/api/reference", "post", "file")]
+    for upload in [prop for route, _, name, prop in inputs if name == "file"]:
+        assert upload.get("format") == "binary" or upload.get("contentMediaType") == "application/octet-stream"
 
 
 class OpenedFiles:

@@ -12,6 +12,7 @@ from fastapi.testclient import TestClient
 
 from dualmotion.io import parse_bvh
 from dualmotion.server import create_app
+from dualmotion.server.rest_pose import rest_window
 from dualmotion.sketch import Camera
 
 GLOBAL_CAMERA = Camera.look_at(eye=[0, 6, 7], target=[0, 0, 1.5], up=[0, 1, 0], fov_deg=50, width=1280, height=800)
@@ -244,6 +245,65 @@ def test_reference_upload_errors_are_readable(client):
     # A client path never reaches the disk: only the base name is used, in messages.
     sneaky = client.post("/api/reference", files={"file": ("../../etc/passwd.bvh", b"x")})
     assert sneaky.status_code == 422 and "/etc" not in sneaky.json()["detail"]
+
+
+def test_the_rest_pose_is_one_upright_still_frame_of_the_database_at_the_origin(client, db):
+    rest = client.get("/api/rest-pose").json()
+    assert rest["frames"] == 1 and len(rest["names"]) == len(rest["parents"]) == 31
+    positions = np.array(rest["positions"][0])
+    assert np.allclose(rest["com"][0][::2], 0, atol=1e-4)  # above the origin
+    assert abs(positions[:, 1].min()) < 0.05 and 1.4 < np.ptp(positions[:, 1]) < 2.1  # standing on the floor
+    # The database's own pose: a window's first frame as the window endpoint shows it.
+    w = rest_window(db)
+    assert rest["positions"][0] == client.get(f"/api/windows/{db.window_ids[w]}/motion").json()["positions"][0]
+    head = db.limb_trajectories("head")[:, 0, 1]
+    assert head[w] >= np.quantile(head, 0.9)
+
+
+def bvh_upload(mocap, name: str = "02_01.bvh.gz") -> dict:
+    return {"file": (name, (mocap / "cmu-bvh" / name).read_bytes())}
+
+
+def test_a_design_keeps_its_reference_until_replaced_or_deleted(client, mocap):
+    d = new_design(client)
+    url = f"/api/designs/{d['id']}/reference"
+    assert client.get(url).status_code == 404 and "no reference" in client.get(url).json()["detail"]
+    shown = client.put(url, files=bvh_upload(mocap)).json()
+    assert shown == client.post("/api/reference", files=bvh_upload(mocap)).json()
+    assert client.get(url).json() == shown and shown["frames"] == 86
+    # Not an edit of the design: its revision (the page's base for the next step) stays.
+    assert client.get(f"/api/designs/{d['id']}").json() == d
+    other = client.put(url, files=bvh_upload(mocap, "01_01.bvh.gz")).json()
+    assert other["frames"] != shown["frames"] and client.get(url).json() == other
+    assert client.delete(url).status_code == 204 and client.get(url).status_code == 404
+    assert client.delete(url).status_code == 204  # deleting nothing is no error
+
+
+def test_a_refused_reference_leaves_the_kept_one(client, mocap):
+    d = new_design(client)
+    url = f"/api/designs/{d['id']}/reference"
+    kept = client.put(url, files=bvh_upload(mocap)).json()
+    bad = client.put(url, files={"file": ("bad.bvh", b"HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 zero\n")})
+    assert bad.status_code == 422 and bad.json()["detail"].startswith("bad.bvh:4:")
+    assert client.put(url, files={"file": ("notes.txt", b"hello")}).status_code == 422
+    huge = client.put(url, files={"file": ("big.bvh", b"0" * (17 * 1024 * 1024))})
+    assert huge.status_code == 413 and "16 MB" in huge.json()["detail"]
+    assert client.get(url).json() == kept
+
+
+def test_references_of_unknown_designs_are_404(client, mocap):
+    for response in [client.put("/api/designs/999999/reference", files=bvh_upload(mocap)),
+                     client.get("/api/designs/999999/reference"), client.delete("/api/designs/999999/reference")]:
+        assert response.status_code == 404 and response.json()["detail"] == "no design 999999"
+
+
+def test_a_reference_survives_a_new_app_on_the_same_file(db, tmp_path, mocap):
+    path = tmp_path / "designs.sqlite"
+    with TestClient(create_app(db, path)) as first:
+        d = new_design(first)
+        shown = first.put(f"/api/designs/{d['id']}/reference", files=bvh_upload(mocap)).json()
+    with TestClient(create_app(db, path)) as second:
+        assert second.get(f"/api/designs/{d['id']}/reference").json() == shown
 
 
 def test_too_large_bodies_get_413(client):

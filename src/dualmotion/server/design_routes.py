@@ -1,4 +1,4 @@
-"""The design endpoints: list, create, step, camera, undo, redo, motion, export.
+"""The design endpoints: list, create, step, camera, undo, redo, motion, export, reference.
 
 Each edit returns only after the store has committed it, so the page may
 treat an answer as "saved". Edits carry the revision they were based on;
@@ -10,12 +10,14 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, HTTPException, Path, Request
+from fastapi import APIRouter, Depends, HTTPException, Path, Request, UploadFile
 from fastapi.responses import Response
 
 from dualmotion.server import models
 from dualmotion.server.designs import DesignStore
-from dualmotion.server.engine_routes import BVH_RESPONSE, Db, bvh_download, check_windows, composed, composed_display
+from dualmotion.server.engine_routes import (BVH_RESPONSE, Db, bvh_download, check_windows, composed,
+                                             composed_display, reference_display)
+from dualmotion.server.reference import base_name
 
 router = APIRouter(prefix="/api/designs")
 
@@ -90,3 +92,32 @@ def export_design(design_id: DesignId, store: Store, db: Db) -> Response:
     """The current state's composed motion as a BVH download named after the design."""
     design, choice = _choice(store, design_id)
     return bvh_download(composed(db, choice), design["name"])
+
+
+@router.put("/{design_id}/reference", response_model=models.DisplayMotion)
+def put_reference(design_id: DesignId, file: UploadFile, store: Store, db: Db) -> Response:
+    """Keep a BVH file (plain or gzipped) with the design as its reference motion, replacing any
+    earlier one; answered once committed, with the motion to show."""
+    store.get(design_id)  # an unknown design is a 404 before a large file is parsed
+    name = base_name(file.filename or "upload.bvh")
+    data = file.file.read()
+    shown = reference_display(db, data, name)
+    store.set_reference(design_id, name, data)
+    return shown
+
+
+@router.get("/{design_id}/reference", response_model=models.DisplayMotion)
+def get_reference(design_id: DesignId, store: Store, db: Db) -> Response:
+    """The design's reference motion, ready to draw (404 if it has none)."""
+    kept = store.reference(design_id)
+    if kept is None:
+        raise HTTPException(404, f"design {design_id} has no reference motion")
+    name, data = kept
+    return reference_display(db, data, name)
+
+
+@router.delete("/{design_id}/reference", status_code=204, response_class=Response)
+def delete_reference(design_id: DesignId, store: Store) -> Response:
+    """Forget the design's reference motion (also when it has none)."""
+    store.delete_reference(design_id)
+    return Response(status_code=204)

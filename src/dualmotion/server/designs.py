@@ -1,7 +1,9 @@
 """Designs that are never lost: an embedded SQLite store with undo history.
 
-One row per design (name, times, revision, undo cursor, current camera) and
-one row per undo step holding a snapshot of the design's state as JSON.
+One row per design (name, times, revision, undo cursor, current camera),
+one row per undo step holding a snapshot of the design's state as JSON, and
+at most one reference motion per design (the uploaded file's bytes, shown
+beside the character; not part of the undo history).
 Every edit is one ``BEGIN IMMEDIATE ... COMMIT`` transaction that returns
 only after SQLite has committed it, so whatever the server acknowledged
 survives a crash. Edits name the revision they were based on; an edit of a
@@ -34,7 +36,8 @@ log = logging.getLogger("dualmotion.server")
 
 # 'DMDS' in the SQLite header tells our file from any other SQLite file.
 APPLICATION_ID = 0x444D4453
-SCHEMA_VERSION = 1
+# 2: the reference motions table.
+SCHEMA_VERSION = 2
 # How long to wait for another writer (a second server on the same file) before giving up.
 BUSY_SECONDS = 5.0
 
@@ -57,6 +60,12 @@ CREATE TABLE IF NOT EXISTS steps (
     created TEXT NOT NULL,
     state TEXT NOT NULL,
     PRIMARY KEY (design, position)
+);
+CREATE TABLE IF NOT EXISTS reference_motions (
+    design INTEGER PRIMARY KEY REFERENCES designs(id) ON DELETE CASCADE,
+    filename TEXT NOT NULL,
+    data BLOB NOT NULL,
+    stored TEXT NOT NULL
 );
 """
 
@@ -217,6 +226,27 @@ class DesignStore:
             _, position = self._current(design, base_revision)
             self._bump(design, cursor=position, camera_state=camera_state)
             return self._read(design)
+
+    def set_reference(self, design: int, filename: str, data: bytes) -> None:
+        """Keep ``data`` (an uploaded motion file) as the design's reference, replacing any earlier one."""
+        with self._edit():
+            self._current(design)
+            self._db.execute("INSERT OR REPLACE INTO reference_motions VALUES (?, ?, ?, ?)",
+                             (design, filename, data, _now()))
+
+    def reference(self, design: int) -> tuple[str, bytes] | None:
+        """The design's reference file as ``(filename, data)``, or None if it has none."""
+        with self._lock:
+            self._current(design)
+            row = self._db.execute("SELECT filename, data FROM reference_motions WHERE design = ?",
+                                   (design,)).fetchone()
+        return None if row is None else (row[0], bytes(row[1]))
+
+    def delete_reference(self, design: int) -> None:
+        """Forget the design's reference (nothing happens if it has none)."""
+        with self._edit():
+            self._current(design)
+            self._db.execute("DELETE FROM reference_motions WHERE design = ?", (design,))
 
     def undo(self, design: int) -> dict[str, Any]:
         return self._move(design, -1)

@@ -27,6 +27,7 @@ from dualmotion.motion.profile import detect_profile
 from dualmotion.server import models
 from dualmotion.server.display import display_response
 from dualmotion.server.reference import read_reference
+from dualmotion.server.rest_pose import rest_window
 from dualmotion.sketch import Camera, Match
 
 router = APIRouter(prefix="/api")
@@ -137,8 +138,21 @@ def export(choice: models.DesignChoice, db: Db) -> Response:
     return bvh_download(composed(db, choice), f"dualmotion-{choice.global_.window}")
 
 
+def reference_display(db: Database, data: bytes, filename: str) -> Response:
+    """The DisplayMotion of an uploaded BVH file, at the database's rate (422 naming the file and line)."""
+    motion = read_reference(data, filename, db.fps)
+    return display_response(motion, detect_profile(motion.skeleton))
+
+
 @router.post("/reference", response_model=models.DisplayMotion)
 def reference(file: UploadFile, db: Db) -> Response:
-    """A BVH file (plain or gzipped) to show beside the character; parsed in memory, never stored."""
-    motion = read_reference(file.file.read(), file.filename or "upload.bvh", db.fps)
-    return display_response(motion, detect_profile(motion.skeleton))
+    """A BVH file (plain or gzipped) to show beside the character; parsed in memory, not stored
+    (``PUT /api/designs/{id}/reference`` keeps one with a design)."""
+    return reference_display(db, file.file.read(), file.filename or "upload.bvh")
+
+
+@router.get("/rest-pose", response_model=models.DisplayMotion)
+def rest_pose(db: Db) -> Response:
+    """The character before the first stroke: one standing frame of the database, at the origin."""
+    w = rest_window(db)
+    return display_response(db.window_motion(w).window(0, 1), db.profile_of(w))

@@ -7,6 +7,8 @@ so an oversized or endless upload never fills memory.
 
 from __future__ import annotations
 
+import re
+
 from fastapi import HTTPException
 from starlette.formparsers import MultiPartParser
 from starlette.responses import JSONResponse
@@ -20,9 +22,10 @@ UPLOAD_LIMIT = 16 * MB
 JSON_LIMIT = 4 * MB
 # What multipart framing adds around an uploaded file.
 MULTIPART_SLACK = 64 * 1024
-UPLOAD_PATHS = ("/api/reference",)
+# A reference to show, or one to keep with a design.
+UPLOAD_PATH = re.compile(r"/api(/designs/\d+)?/reference")
 # Starlette spools an uploaded file past 1 MB to a temporary file on disk;
-# uploads are parsed in memory and never stored, so keep any allowed one there.
+# uploads are parsed in memory, so keep any allowed one there.
 MultiPartParser.spool_max_size = UPLOAD_LIMIT + MULTIPART_SLACK
 
 
@@ -40,7 +43,7 @@ class BodyLimit:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        upload = scope["path"] in UPLOAD_PATHS
+        upload = UPLOAD_PATH.fullmatch(scope["path"]) is not None
         limit = UPLOAD_LIMIT if upload else JSON_LIMIT
         allowed = limit + MULTIPART_SLACK if upload else limit
         declared = dict(scope["headers"]).get(b"content-length", b"")

@@ -197,7 +197,9 @@ class Info(BaseModel):
     limbs: list[Limb]
 
 
-Vec3 = tuple[float, float, float]
+# A list of three rather than a tuple: a tuple's schema (prefixItems) is one
+# that schemathesis' response checks mistranslate, and this says the same.
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
 
 
 class DisplayMotion(BaseModel):

@@ -1,7 +1,8 @@
 """A reference motion uploaded by the page: BVH bytes to a motion, in memory.
 
-The upload never touches the disk and no client-given path is opened: the
-file name only names the file in error messages. Compression is told by
+The upload is parsed in memory and no client-given path is opened: the
+file name only names the file (in messages, and in the designs database
+when the page keeps a reference with its design). Compression is told by
 the gzip magic bytes; the unzipped text is bounded so a gzip bomb stops
 early.
 """
@@ -37,11 +38,16 @@ def read_reference(data: bytes, filename: str, fps: float) -> Motion:
     >>> read_reference(Path("02_01.bvh.gz").read_bytes(), "02_01.bvh.gz", 30).fps  # doctest: +SKIP
     30.0
     """
-    name = PurePath(filename.replace("\\", "/")).name or "upload.bvh"
+    name = base_name(filename)
     if not name.lower().endswith(SUFFIXES):
         raise MotionFileError(name, None, "expected a BVH file (.bvh or .bvh.gz)")
     motion = parse_bvh(decode_text(_unzipped(data, name), name), name)
     return resample(scaled(motion, bvh_unit_scale(motion.skeleton)), fps)
+
+
+def base_name(filename: str) -> str:
+    """The last part of a client's file name (``C:\\x\\walk.bvh`` -> ``walk.bvh``): never a path to open."""
+    return PurePath(filename.replace("\\", "/")).name or "upload.bvh"
 
 
 def _unzipped(data: bytes, name: str) -> bytes:
