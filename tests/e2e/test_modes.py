@@ -1,4 +1,5 @@
-"""The one-stage baseline, the timeline, reference motions, the design list and error messages."""
+"""The one-stage baseline, the timeline, the character before the first stroke, reference motions,
+the design list and error messages."""
 
 from __future__ import annotations
 
@@ -72,6 +73,44 @@ def test_a_reference_bvh_plays_beside_the_character_in_its_own_view(browser, ser
     assert state(page)["chosen"]["global"] is not None  # the design is untouched
     page.get_by_test_id("reference-close").click()
     assert state(page)["reference"] == 0 and page.get_by_test_id("reference").is_hidden()
+    assert page.errors == []
+    page.context.close()
+
+
+def test_a_fresh_design_shows_the_character_standing_where_the_first_stroke_goes(browser, server, artifacts):
+    page = open_app(browser, server.url + "?mode=two-stage", DESKTOP)
+    s = wait_for(page, "s.character === 'rest'")
+    # Standing, not playing: no frames to play until a motion is applied.
+    assert s["design"] is None and s["frames"] == 0 and s["hint"] == "Draw where the character should go"
+    rest = server.get("api/rest-pose").json()
+    joints = project(s["camera"], rest["positions"][0])
+    assert (joints > 0).all() and (joints < [s["canvas"]["width"], s["canvas"]["height"]]).all()
+    # Near the middle of the view, where the ground's origin is.
+    origin = project(s["camera"], [[0, 0, 0]])[0]
+    assert np.linalg.norm(joints.mean(0) - origin) < 0.25 * s["canvas"]["height"]
+    page.screenshot(path=artifacts / "desktop-rest-pose.png")
+    mouse_stroke(page, path_stroke(s["camera"]))
+    s = wait_for(page, "s.chosen.global !== null && s.character === 'motion'")
+    assert s["frames"] == 100
+    assert page.errors == []
+    page.context.close()
+
+
+def test_a_reference_is_kept_with_the_design_across_reloads_until_closed(browser, server, mocap):
+    page = open_app(browser, server.url + "?mode=two-stage", DESKTOP)
+    page.get_by_test_id("load").click()
+    page.get_by_test_id("reference-file").set_input_files(str(mocap / MOCAP_BVH))
+    s = wait_for(page, "s.reference > 0 && s.design !== null")  # the design is created for it
+    design, frames = s["design"], s["reference"]
+    page.reload()
+    s = wait_for(page, f"s.reference === {frames}")
+    assert s["design"] == design and page.get_by_test_id("reference").is_visible()
+    page.get_by_test_id("reference-close").click()
+    wait_idle(page)
+    page.reload()
+    page.wait_for_function("() => !!window.dualmotion")
+    s = wait_idle(page)
+    assert s["design"] == design and s["reference"] == 0 and page.get_by_test_id("reference").is_hidden()
     assert page.errors == []
     page.context.close()
 

@@ -44,13 +44,14 @@ async function request(method, path, body, { signal, keepalive = false } = {}) {
     } catch { /* not JSON: keep the status line */ }
     throw new ApiError(message, response.status);
   }
-  return response.json();
+  return response.status === 204 ? null : response.json();
 }
 
 const post = (path, body, options) => request('POST', path, body, options);
 const get = (path, options) => request('GET', path, undefined, options);
 
 export const info = () => get('/api/info');
+export const restPose = () => get('/api/rest-pose');
 
 export const queryGlobal = ({ points, camera, partial, signal }) =>
   post('/api/query/global', { points, camera, space: 'ground', k: 5, partial }, { signal });
@@ -63,11 +64,13 @@ export const queryOneStageLimb = ({ limb, points, camera, placement, partial, si
 
 export const compose = (choice) => post('/api/compose', choice);
 
-export function uploadReference(file) {
+function fileForm(file) {
   const form = new FormData();
   form.append('file', file, file.name);
-  return post('/api/reference', form);
+  return form;
 }
+
+export const uploadReference = (file) => post('/api/reference', fileForm(file));
 
 export const listDesigns = () => get('/api/designs');
 export const createDesign = (name) => post('/api/designs', name ? { name } : {});
@@ -78,3 +81,6 @@ export const putCamera = (id, body) => request('PUT', `/api/designs/${id}/camera
 export const undo = (id) => post(`/api/designs/${id}/undo`);
 export const redo = (id) => post(`/api/designs/${id}/redo`);
 export const exportUrl = (id) => `/api/designs/${id}/export.bvh`;
+export const putReference = (id, file) => request('PUT', `/api/designs/${id}/reference`, fileForm(file));
+export const getReference = (id) => get(`/api/designs/${id}/reference`);
+export const deleteReference = (id) => request('DELETE', `/api/designs/${id}/reference`);

@@ -1,14 +1,16 @@
 // The design being edited, kept on the server as it happens: every step is
 // POSTed (and committed) before the page moves on, camera moves are PUT a
-// moment after they stop, undo and redo run on the server's history. Calls
-// run one at a time in order, so revisions never race. The design is
-// created on its first step, so opening the page does not litter the list.
+// moment after they stop, undo and redo run on the server's history; a
+// reference motion is kept with the design. Calls run one at a time in
+// order, so revisions never race. The design is created on its first step
+// (or reference), so opening the page does not litter the list.
 //
 //   const design = new DesignStore({ changed: (d, why) => {}, error: (e) => {} });
 //   await design.open(id);
 //   await design.step('Global stroke', state);
 //   design.saveCamera(cameraState);
 //   await design.undo();
+//   const shown = await design.setReference(file);  // its DisplayMotion, or null (error reported)
 
 import * as api from './api.js';
 
@@ -104,10 +106,30 @@ export class DesignStore {
     clearTimeout(this.cameraTimer);
     this.cameraState = null;
     return this.enqueue(async () => {
-      if (!this.design) this.design = await api.createDesign(`Sketch ${new Date().toLocaleString(undefined, NAME_TIME)}`);
+      await this.created();
       const body = { base_revision: this.design.revision, label, state };
       return this.accept(await api.addStep(this.design.id, body), 'step');
     });
+  }
+
+  /** Keep `file` (a BVH) as the design's reference motion; resolves to the motion to show. */
+  setReference(file) {
+    return this.enqueue(async () => {
+      await this.created();
+      return api.putReference(this.design.id, file);
+    });
+  }
+
+  /** Forget the design's reference motion. */
+  removeReference() {
+    if (!this.design) return Promise.resolve(null);
+    const { id } = this.design;
+    return this.enqueue(() => api.deleteReference(id));
+  }
+
+  // Inside a queued task: the design the edit goes to, created on the first edit.
+  async created() {
+    if (!this.design) this.accept(await api.createDesign(`Sketch ${new Date().toLocaleString(undefined, NAME_TIME)}`), 'created');
   }
 
   /** Save the view soon: `delay` ms after the last call (drags call this on every move). */

@@ -5,7 +5,8 @@
 //
 // For tests and debugging, `window.dualmotion.state()` returns a read-only
 // snapshot: stage, mode, limb, design id, shadows (count and on-screen
-// polylines), chosen windows, frame, pending requests. Nothing else reads it.
+// polylines), chosen windows, which character is drawn (rest, motion or
+// preview), frame, reference frames, pending requests. Nothing else reads it.
 
 import * as api from './api.js';
 import { bindControls, renderControls } from './control_panel.js';
@@ -53,6 +54,7 @@ const ui = {
   saving: false,
 };
 let motion = null; // DisplayMotion of the design's current choice
+let rest = null; // DisplayMotion of one standing frame: the character before the first stroke
 let preview = null; // DisplayMotion of a hovered candidate
 let character = null;
 let stroke = null; // the drawn stroke of the current context, anchored (see screen_path.js)
@@ -124,11 +126,12 @@ function refreshMotion() {
 
 function showCharacter() {
   const m = preview ?? motion;
-  if (character?.motion !== m) {
+  const shown = m ?? rest; // standing still where the first stroke should start
+  if (character?.motion !== shown) {
     character?.dispose();
     character = null;
-    if (m) {
-      character = new SkeletonView(m, { color: preview ? 0x7b8bb0 : 0x4c5d7a });
+    if (shown) {
+      character = new SkeletonView(shown, { color: preview ? 0x7b8bb0 : 0x4c5d7a });
       view.scene.add(character.object);
     }
   }
@@ -274,7 +277,9 @@ function applyState(next, restoreView) {
 }
 
 function designChanged(d, why) {
-  rememberDesign(d.id, d.state.mode);
+  // A design just created holds the default state until its first step lands.
+  rememberDesign(d.id, why === 'created' ? state.mode : d.state.mode);
+  if (why === 'open') restoreReference(d.id);
   if (why === 'open' || why === 'conflict') applyState(d.state, true);
   else if (why === 'undo' || why === 'redo') {
     applyState(d.state, false);
@@ -287,7 +292,7 @@ function newDesign(mode) {
   design.close();
   rememberDesign(null, mode);
   applyState(emptyState(mode), true);
-  reference.clear();
+  clearReference();
 }
 
 // ---- actions of the panels ----
@@ -350,11 +355,42 @@ async function save() {
   toast(`Saved ${name}; the design stays in your list.`);
 }
 
+// ---- the reference motion, kept with the design ----
+
+let referenceToken = 0; // a newer load, close or design wins over an answer still on its way
+
+/** Where the reference stands: beside the character's start. */
+function besideCharacter() {
+  const [x, , z] = state.global?.placement.translation ?? [0, 0, 0];
+  return [x + 1.5, 0, z];
+}
+
+function clearReference() {
+  referenceToken += 1;
+  reference.clear();
+}
+
 async function loadReference(file) {
-  const m = await track(api.uploadReference(file));
-  const start = motion?.com[0] ?? [0, 0, 0];
-  reference.load(m, [start[0] + 1.5, 0, start[2]]);
+  const token = ++referenceToken;
+  const m = await design.setReference(file); // null: refused, and already said so
+  if (!m || token !== referenceToken) return;
+  reference.load(m, besideCharacter());
   toast(`Reference: ${file.name}`);
+}
+
+function restoreReference(id) {
+  clearReference();
+  const token = referenceToken;
+  track(api.getReference(id)).then((m) => {
+    if (token === referenceToken) reference.load(m, besideCharacter());
+  }, (e) => {
+    if (e.status !== 404) toastError(e); // 404: the design has no reference
+  });
+}
+
+function closeReference() {
+  clearReference();
+  design.removeReference();
 }
 
 const run = (action) => (...args) => Promise.resolve().then(() => action(...args)).catch(toastError);
@@ -384,7 +420,7 @@ bindLoadDialog($('load-dialog'), {
   reference: run(loadReference),
 });
 
-$('reference-close').addEventListener('click', () => reference.clear());
+$('reference-close').addEventListener('click', closeReference);
 
 new StrokeInput(canvas, {
   mode: () => ui.tool,
@@ -507,6 +543,7 @@ window.dualmotion = Object.freeze({
       chosen: { global: state.global?.window ?? null, limbs: Object.fromEntries(Object.entries(state.limbs).map(([l, r]) => [l, r.window])) },
       placement: state.global?.placement ?? null,
       frame: player.frame, frames: player.frames, playing: player.playing,
+      character: !character ? null : character.motion === rest ? 'rest' : character.motion === preview ? 'preview' : 'motion',
       timelineGhosts: timeline.count, reference: reference.motion ? reference.motion.frames : 0,
       pending: pending + design.busy, drawing: !!session, hint: $('hint').hidden ? '' : $('hint').textContent,
       camera: contextCamera(c), canvas: { width: view.size.width, height: view.size.height },
@@ -518,6 +555,7 @@ async function start() {
   const asked = requestedDesign();
   const mode = asked.mode === 'one-stage' ? 'one-stage' : 'two-stage';
   applyState(emptyState(mode), true);
+  track(api.restPose()).then((m) => { rest = m; showCharacter(); }, toastError);
   if (asked.id && !(await design.open(asked.id))) newDesign(mode);
   if (!asked.id) rememberDesign(null, mode);
   refreshUi();
