@@ -55,7 +55,10 @@ def still(page, frame: int = 60):
 @pytest.mark.parametrize("name, viewport", [("desktop", DESKTOP), ("phone", PHONE)])
 def test_both_stages_fit_the_window_without_overlap(browser, server, artifacts, mocap, name, viewport):
     page = open_app(browser, server.url + "?mode=two-stage", viewport)
+    wait_for(page, "s.character === 'rest'")  # standing where the first stroke goes
+    page.wait_for_timeout(300)
     check_layout(page, viewport)
+    page.screenshot(path=artifacts / f"{name}-start.png")
     page.screenshot(path=artifacts / f"{name}-start.png")
 
     mouse_stroke(page, path_stroke(state(page)["camera"]))

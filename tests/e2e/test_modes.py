@@ -77,7 +77,7 @@ def test_a_reference_bvh_plays_beside_the_character_in_its_own_view(browser, ser
     page.context.close()
 
 
-def test_a_fresh_design_shows_the_character_standing_where_the_first_stroke_goes(browser, server, artifacts):
+def test_a_fresh_design_shows_the_character_standing_where_the_first_stroke_goes(browser, server):
     page = open_app(browser, server.url + "?mode=two-stage", DESKTOP)
     s = wait_for(page, "s.character === 'rest'")
     # Standing, not playing: no frames to play until a motion is applied.
@@ -88,7 +88,7 @@ def test_a_fresh_design_shows_the_character_standing_where_the_first_stroke_goes
     # Near the middle of the view, where the ground's origin is.
     origin = project(s["camera"], [[0, 0, 0]])[0]
     assert np.linalg.norm(joints.mean(0) - origin) < 0.25 * s["canvas"]["height"]
-    page.screenshot(path=artifacts / "desktop-rest-pose.png")
+    # test_layout.py saves its picture (test-artifacts/*-start.png).
     mouse_stroke(page, path_stroke(s["camera"]))
     s = wait_for(page, "s.chosen.global !== null && s.character === 'motion'")
     assert s["frames"] == 100
