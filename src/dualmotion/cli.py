@@ -27,6 +27,11 @@ COMMAND_MODULES = [
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``dualmotion`` parser with every stage's subcommands.
+
+    >>> build_parser().parse_args(["inspect", "02_01.bvh.gz"]).file
+    '02_01.bvh.gz'
+    """
     parser = argparse.ArgumentParser(
         prog="dualmotion",
         description="Sketch rough strokes, get character animation from real motion capture.",
@@ -40,6 +45,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command (``argv`` defaults to ``sys.argv[1:]``) and return its exit code.
+
+    >>> main(["inspect", "/work/shared/mocap/cmu-bvh/02_01.bvh.gz"])  # doctest: +SKIP
+    0
+    """
     args = build_parser().parse_args(argv)
     try:
         return args.run(args) or 0

@@ -68,10 +68,12 @@ class Reference:
 
     @property
     def limb(self) -> str:
+        """The limb the reference takes from its donor."""
         return self.recipe.limb
 
     @property
     def limb_window(self) -> str:
+        """The donor window of that limb."""
         return self.design.limbs[self.recipe.limb]
 
 

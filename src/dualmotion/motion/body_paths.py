@@ -24,6 +24,8 @@ LIMBS = ("head", "left_hand", "right_hand")
 
 @dataclass(frozen=True, eq=False)
 class BodyPaths:
+    """What :func:`body_paths` derives from a motion, frame by frame."""
+
     positions: np.ndarray  # (F, J, 3) world joint positions
     world_rotations: np.ndarray  # (F, J, 4) world joint rotations
     com: np.ndarray  # (F, 3) centre of mass

@@ -56,10 +56,12 @@ class Motion:
 
     @property
     def n_frames(self) -> int:
+        """Number of frames F."""
         return self.translations.shape[0]
 
     @property
     def root_positions(self) -> np.ndarray:
+        """Joint 0's local translations ``(F, 3)``: its world positions, the root having no parent."""
         return self.translations[:, 0]
 
     def window(self, start: int, stop: int) -> Motion:

@@ -55,6 +55,7 @@ class Skeleton:
             raise KeyError(f"no joint named {name!r}") from None
 
     def children(self, joint: int) -> list[int]:
+        """The joints whose parent is ``joint``, in skeleton order."""
         return [j for j in range(len(self)) if self.parents[j] == joint]
 
     def descendants(self, joint: int) -> list[int]:
@@ -66,6 +67,7 @@ class Skeleton:
         return [int(j) for j in np.flatnonzero(inside)]
 
     def has_positions(self, joint: int) -> bool:
+        """True when the joint's BVH channels include positions (it may move off its offset)."""
         return any(c in POSITION_CHANNELS for c in self.channels[joint])
 
     def rotation_order(self, joint: int) -> str:
