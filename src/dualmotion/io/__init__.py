@@ -2,7 +2,7 @@
 
 >>> from dualmotion.io import read_motion
 >>> walk = read_motion("/work/shared/mocap/cmu-asfamc/02_01.amc.gz")  # doctest: +SKIP
->>> jog = read_motion("/work/shared/mocap/cmu-bvh/02_01.bvh.gz")      # doctest: +SKIP
+>>> walk_bvh = read_motion("/work/shared/mocap/cmu-bvh/02_01.bvh.gz") # doctest: +SKIP
 >>> write_bvh(walk, "02_01.bvh")                                      # doctest: +SKIP
 """
 

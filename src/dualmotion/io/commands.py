@@ -6,12 +6,10 @@ import argparse
 import json
 from pathlib import Path
 
-from dualmotion.errors import MotionFileError
-from dualmotion.io.amc_reader import read_amc
 from dualmotion.io.asf_reader import read_asf
 from dualmotion.io.bvh_reader import parse_bvh
 from dualmotion.io.bvh_writer import write_bvh
-from dualmotion.io.load import MOTION_SUFFIXES, read_motion, subject_asf
+from dualmotion.io.load import motion_format, read_motion, subject_asf
 from dualmotion.io.textfile import read_text
 from dualmotion.io.units import bvh_unit_scale, scaled
 
@@ -64,15 +62,14 @@ def inspect_file(path: str | Path, asf: str | Path | None = None) -> dict:
     0.05644444444444444
     """
     path = Path(path)
-    if path.name.lower().endswith((".amc", ".amc.gz")):
+    if motion_format(path) == "amc":
         skeleton = read_asf(asf if asf is not None else subject_asf(path))
-        motion, unit, kind = read_amc(path, skeleton), skeleton.length_scale, "CMU AMC"
-    elif path.name.lower().endswith((".bvh", ".bvh.gz")):
+        motion, unit, kind = read_motion(path, skeleton), skeleton.length_scale, "CMU AMC"
+    else:
+        # Parsed unscaled first: the unit it infers is part of what inspect shows.
         raw = parse_bvh(read_text(path), path)
         unit = bvh_unit_scale(raw.skeleton)
         motion, kind = scaled(raw, unit), "BVH"
-    else:
-        raise MotionFileError(path, None, f"unknown motion file type: expected a name ending in {', '.join(MOTION_SUFFIXES)}")
     return {
         "file": str(path),
         "format": kind,

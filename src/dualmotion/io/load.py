@@ -27,16 +27,27 @@ def read_motion(path: str | Path, asf: str | Path | AsfSkeleton | None = None,
     120.0
     """
     path = Path(path)
-    name = path.name.lower()
-    if name.endswith((".bvh", ".bvh.gz")):
+    if motion_format(path) == "bvh":
         if asf is not None or fps is not None:
             raise MotionFileError(path, None, "a BVH file carries its own skeleton and frame rate: "
                                               "--asf and --fps are for AMC files")
         return read_bvh(path)
+    if not isinstance(asf, AsfSkeleton):
+        asf = read_asf(asf if asf is not None else subject_asf(path))
+    return read_amc(path, asf, 120.0 if fps is None else fps)
+
+
+def motion_format(path: str | Path) -> str:
+    """``"bvh"`` or ``"amc"``, told by the file's name (MotionFileError for any other).
+
+    >>> motion_format("02_01.amc.gz")
+    'amc'
+    """
+    name = Path(path).name.lower()
+    if name.endswith((".bvh", ".bvh.gz")):
+        return "bvh"
     if name.endswith((".amc", ".amc.gz")):
-        if not isinstance(asf, AsfSkeleton):
-            asf = read_asf(asf if asf is not None else subject_asf(path))
-        return read_amc(path, asf, 120.0 if fps is None else fps)
+        return "amc"
     raise MotionFileError(path, None, f"unknown motion file type: expected a name ending in {', '.join(MOTION_SUFFIXES)}")
 
 
