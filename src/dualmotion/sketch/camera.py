@@ -119,8 +119,9 @@ class Camera:
         for key in ("fov_deg", "near", "far", "width", "height"):
             if key in data and (isinstance(data[key], bool) or not isinstance(data[key], (int, float))):
                 raise CameraError(f"the camera's {key} must be a number, got {data[key]!r}")
+        planes = {key: data[key] for key in ("near", "far") if key in data}
         return cls.look_at(data["eye"], data["target"], data.get("up", (0.0, 1.0, 0.0)), data["fov_deg"],
-                           data["width"], data["height"], data.get("near", 0.1), data.get("far", 1000.0))
+                           data["width"], data["height"], **planes)
 
     def elements(self) -> list[float]:
         """The matrix as three.js's ``Matrix4.elements`` (column-major)."""

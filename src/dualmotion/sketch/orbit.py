@@ -66,10 +66,9 @@ class Orbit:
             raise CameraError(f"a zoom factor must be positive, got {factor!r}")
         return replace(self, distance=self.distance / factor)
 
-    def camera(self, width: float, height: float, fov_deg: float = 50.0,
-               near: float = 0.1, far: float = 1000.0) -> Camera:
+    def camera(self, width: float, height: float, fov_deg: float = 50.0) -> Camera:
         """The perspective camera at :meth:`eye` looking at the target, +Y up."""
-        return Camera.look_at(self.eye(), self.target, (0.0, 1.0, 0.0), fov_deg, width, height, near, far)
+        return Camera.look_at(self.eye(), self.target, (0.0, 1.0, 0.0), fov_deg, width, height)
 
 
 def local_camera(radius: float, azimuth: float, elevation: float, width: float, height: float,
