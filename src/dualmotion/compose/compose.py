@@ -22,10 +22,10 @@ def compose(db: Database, design: Design) -> Motion:
 
     >>> db = Database.open_default()                                               # doctest: +SKIP
     >>> motion = compose(db, Design("02_01@0", limbs={"left_hand": "14_02@120"}))  # doctest: +SKIP
-    >>> write_bvh("boxing-walk.bvh", motion)                                       # doctest: +SKIP
+    >>> write_bvh(motion, "boxing-walk.bvh")                                       # doctest: +SKIP
     """
     g = _window_index(db, design.global_window, "global")
-    chains = db.profile_of(g)
+    profile = db.profile_of(g)
     motion = place(db.window_motion(g), design.placement)
     for limb, window in design.limbs.items():
         w = _window_index(db, window, limb)
@@ -35,7 +35,7 @@ def compose(db: Database, design: Design) -> Motion:
                 f"cannot graft the {limb} of {window} onto {design.global_window}: the skeleton of "
                 f"{_skeleton_source(db, w)} and the skeleton of {_skeleton_source(db, g)} differ "
                 "in joint names or hierarchy")
-        motion = graft(motion, donor, chains.chain(limb))
+        motion = graft(motion, donor, profile.chain(limb))
     picks = "".join(f" + {limb} {window}" for limb, window in design.limbs.items())
     return replace(motion, name=f"{design.global_window}{picks}")
 
