@@ -11,7 +11,7 @@ furthest relative to the body (a movement worth drawing, as the user will
 see it). Ties go to the earlier window.
 
 >>> refs = build_references(Database.open_default())       # doctest: +SKIP
->>> refs[0].title, refs[0].design.global_window           # doctest: +SKIP
+>>> refs[0].recipe.title, refs[0].design.global_window    # doctest: +SKIP
 ('walk + boxing left hand', '16_15@0')
 """
 

@@ -20,7 +20,8 @@ Each design is composed and compared with the reference by the three
 metrics of :mod:`~dualmotion.evaluate.metrics`; each query also records
 whether the reference's true window came first, or among the first five.
 
->>> trials = run_study(Database.open_default(), users=14, seed=0)  # doctest: +SKIP
+>>> db = Database.open_default()                                           # doctest: +SKIP
+>>> trials = run_study(db, build_references(db), users=14, seed=0)  # doctest: +SKIP
 """
 
 from __future__ import annotations

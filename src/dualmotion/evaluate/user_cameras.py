@@ -19,7 +19,7 @@ radius such that the limb's farthest point from the centre of mass sits
 small movement), within 1.5 m to 4 m. Canvas 1280 × 800 pixels, 50° field
 of view, as the page's.
 
->>> camera = global_camera(com, np.random.default_rng(0))  # doctest: +SKIP
+>>> camera = global_camera(reference.com, reference.limb_world, np.random.default_rng(0))  # doctest: +SKIP
 """
 
 from __future__ import annotations
