@@ -15,6 +15,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from dualmotion.errors import CompositionError
+from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.motion.motion import Motion
 
 IDENTITY = {"translation": [0.0, 0.0, 0.0], "yaw": 0.0}
@@ -30,7 +31,7 @@ def place(motion: Motion, placement: Mapping) -> Motion:
     >>> placed.global_positions()[0, 0] - walk.global_positions()[0, 0]              # doctest: +SKIP
     """
     translation, yaw = parse_placement(placement)
-    turn = Rotation.from_rotvec([0.0, yaw, 0.0])
+    turn = yaw_rotation(yaw)
     translations = motion.translations.copy()
     rotations = motion.rotations.copy()
     translations[:, 0] = turn.apply(translations[:, 0]) + translation

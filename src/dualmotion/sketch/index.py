@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
-from scipy.spatial.transform import Rotation
 
 from dualmotion.database import LIMBS
 from dualmotion.errors import DatabaseError
+from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.sketch.stroke import N_SAMPLES, resample_all
 from dualmotion.sketch.turn import heading_of
 
@@ -72,7 +72,7 @@ def world_limb_candidates(db, limb: str) -> Candidates:
         com = np.asarray(db.com, dtype=float)[rows]
         com[..., [0, 2]] -= com[:, :1, [0, 2]]
         yaw = np.asarray(db.heading, dtype=float)[rows].reshape(-1)
-        turns = Rotation.from_rotvec(np.outer(yaw, [0.0, 1.0, 0.0]))
+        turns = yaw_rotation(yaw)
         body = np.asarray(db.limb_trajectories(limb), dtype=float).reshape(-1, 3)
         return _projected(com + turns.apply(body).reshape(com.shape))
 
@@ -89,7 +89,7 @@ def ground_candidates(db) -> Candidates:
         curves = points.astype(float)
         headings = _headings(curves)
         # R_y(-heading) on the ground's (x, z): each path turned to head along +Z.
-        undo = Rotation.from_rotvec(np.outer(-headings, [0.0, 1.0, 0.0])).as_matrix()[:, [0, 2]][:, :, [0, 2]]
+        undo = yaw_rotation(-headings).as_matrix()[:, [0, 2]][:, :, [0, 2]]
         turned = np.einsum("wij,wtj->wti", undo, curves)
         radii = np.linalg.norm(curves, axis=2).max(axis=1)
         quantities = np.column_stack([turned[:, -1], curves[:, -1], _box(turned), _box(curves), radii])

@@ -23,10 +23,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from dualmotion.compose.placement import parse_placement
 from dualmotion.errors import CameraError, DatabaseError, StrokeError
+from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.sketch.camera import Camera, project_points
 from dualmotion.sketch.candidates import ground_yaw, path_length
 from dualmotion.sketch.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
@@ -102,7 +102,7 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
     """
     _check_k(k)
     translation, yaw = parse_placement(placement)
-    matrix = camera.view_projection @ placement_matrix(translation, Rotation.from_rotvec([0.0, yaw, 0.0]).as_matrix())
+    matrix = camera.view_projection @ placement_matrix(translation, yaw_rotation(yaw).as_matrix())
     paths = world_limb_candidates(db, limb)
     found, distances = _search(paths, True, projection_query(matrix, camera),
                                resample(clean_stroke(points_px), N_SAMPLES), k, partial)
@@ -150,7 +150,7 @@ def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, ca
     flat = np.zeros((*points.shape[:2], 3))
     flat[..., [0, 2] if points.shape[2] == 2 else [0, 1, 2]] = points
     if yaws is not None:
-        turns = Rotation.from_rotvec(np.outer(yaws, [0.0, 1.0, 0.0])).as_matrix()
+        turns = yaw_rotation(yaws).as_matrix()
         flat = np.einsum("kij,ktj->kti", turns, flat)
     pixels, w = np.empty((flat.size // 3, 2)), np.empty(flat.size // 3)
     project_points(np.ascontiguousarray(matrix), camera.width, camera.height, flat.reshape(-1, 3), pixels, w)
