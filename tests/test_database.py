@@ -139,7 +139,7 @@ def test_window_motion_starts_over_the_origin_and_matches_the_stored_features(db
         rows = db.window_rows()[w]
         np.testing.assert_allclose(com[:, 1], db.com[rows, 1], atol=2e-4)
         np.testing.assert_allclose(com[:, [0, 2]] - com[0, [0, 2]], db.global_trajectories()[w], atol=2e-4)
-        yaw = heading(world, profile, motion.skeleton)
+        yaw = heading(world, profile)
         assert np.abs(np.angle(np.exp(1j * (yaw - db.heading[rows])))).max() < 1e-3
         for k, limb in enumerate(LIMBS):
             local = to_body_frame(positions[:, profile.joint(limb)], com, yaw)

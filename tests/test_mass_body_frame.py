@@ -69,7 +69,7 @@ def test_standing_rest_pose_has_its_centre_of_mass_over_the_hips(mocap):
 @pytest.mark.parametrize("walk", WALKS)
 def test_heading_follows_the_direction_of_travel(mocap, walk):
     motion, profile, positions, world = analysed(mocap / walk)
-    yaw = heading(world, profile, motion.skeleton)
+    yaw = heading(world, profile)
     com = centre_of_mass(positions, profile)
     step = int(motion.fps / 4)  # a quarter second smooths the sway of each step
     travel = com[step:] - com[:-step]
@@ -85,8 +85,8 @@ def test_heading_turns_with_the_character(mocap):
     turned = motion.rotations.copy()
     turned[:, 0] = (turn * Rotation.from_quat(motion.rotations[:, 0])).as_quat()
     s = motion.skeleton
-    before = heading(forward_kinematics(s.parents, motion.translations, motion.rotations)[1], profile, s)
-    after = heading(forward_kinematics(s.parents, motion.translations, turned)[1], profile, s)
+    before = heading(forward_kinematics(s.parents, motion.translations, motion.rotations)[1], profile)
+    after = heading(forward_kinematics(s.parents, motion.translations, turned)[1], profile)
     np.testing.assert_allclose(np.angle(np.exp(1j * (after - before))), np.radians(70), atol=1e-9)
 
 
@@ -94,7 +94,7 @@ def test_body_frame_faces_plus_z_with_the_left_hand_on_plus_x(mocap):
     for walk in WALKS:
         motion, profile, positions, world = analysed(mocap / walk)
         com = centre_of_mass(positions, profile)
-        yaw = heading(world, profile, motion.skeleton)
+        yaw = heading(world, profile)
         left = to_body_frame(positions[:, profile.left_hand], com, yaw)
         right = to_body_frame(positions[:, profile.right_hand], com, yaw)
         head = to_body_frame(positions[:, profile.head], com, yaw)

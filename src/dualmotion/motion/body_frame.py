@@ -24,23 +24,23 @@ from dualmotion.motion.skeleton import Skeleton
 UP = np.array([0.0, 1.0, 0.0])
 
 
-def heading(world_quats: np.ndarray, profile: SkeletonProfile, skeleton: Skeleton) -> np.ndarray:
+def heading(world_quats: np.ndarray, profile: SkeletonProfile) -> np.ndarray:
     """Yaw ``(F,)`` in radians of the character on every frame.
 
-    ``world_quats`` ``(F, J, 4)`` are world rotations, as
-    :func:`~dualmotion.motion.kinematics.forward_kinematics` returns them.
+    ``world_quats`` ``(F, J, 4)`` are world rotations of ``profile.skeleton``,
+    as :func:`~dualmotion.motion.kinematics.forward_kinematics` returns them.
 
     >>> positions, world = forward_kinematics(s.parents, m.translations, m.rotations)  # doctest: +SKIP
-    >>> yaw = heading(world, detect_profile(s), s)                                     # doctest: +SKIP
+    >>> yaw = heading(world, detect_profile(s))                                        # doctest: +SKIP
     """
-    forward = Rotation.from_quat(world_quats[:, profile.root]).apply(rest_forward(profile, skeleton))
+    forward = Rotation.from_quat(world_quats[:, profile.root]).apply(rest_forward(profile))
     forward = forward.reshape(-1, 3)
     return np.arctan2(forward[:, 0], forward[:, 2])
 
 
-def rest_forward(profile: SkeletonProfile, skeleton: Skeleton) -> np.ndarray:
+def rest_forward(profile: SkeletonProfile) -> np.ndarray:
     """The root's forward direction in its own frame: ``cross(left_hip - right_hip, up)`` at rest."""
-    rest = rest_positions(skeleton)
+    rest = rest_positions(profile.skeleton)
     spine = rest[profile.neck] - rest[profile.root]
     axis = np.argmax(np.abs(spine))
     up = np.zeros(3)

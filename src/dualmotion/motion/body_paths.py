@@ -43,6 +43,6 @@ def body_paths(motion: Motion, profile: SkeletonProfile) -> BodyPaths:
     skeleton = motion.skeleton
     positions, world = forward_kinematics(skeleton.parents, motion.translations, motion.rotations)
     com = centre_of_mass(positions, profile)
-    yaw = heading(world, profile, skeleton)
+    yaw = heading(world, profile)
     limbs = np.stack([to_body_frame(positions[:, profile.joint(limb)], com, yaw) for limb in LIMBS], axis=1)
     return BodyPaths(positions, world, com, yaw, limbs)
