@@ -10,6 +10,7 @@ import struct
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from dualmotion.cli import build_parser, main
 from dualmotion.database import LIMBS, Database
@@ -23,7 +24,9 @@ from dualmotion.io import read_motion
 from dualmotion.motion.body_frame import heading, to_body_frame
 from dualmotion.motion.kinematics import forward_kinematics
 from dualmotion.motion.mass import centre_of_mass
+from dualmotion.motion.motion import Motion
 from dualmotion.motion.resample import resample
+from dualmotion.motion.skeleton import POSITION_CHANNELS, Skeleton
 
 # Short windows so that short captures (02_01 is 2.9 s) still give some.
 WINDOW, STRIDE = 40, 10
@@ -92,6 +95,18 @@ def test_leading_tpose_of_the_bvh_conversions_is_dropped(db, built, mocap):
     for name in ("cmu-asfamc/01_01.amc.gz", "cmu-bvh/02_01.bvh.gz", "iclone-cmu07/007_01.bvh.gz"):
         motion = read_motion(mocap / name)
         assert drop_leading_tpose(motion) is motion, name
+
+
+def test_a_tpose_is_found_on_joints_with_fewer_than_three_rotation_channels():
+    # A knee with one channel, as some BVH rigs write it; its angle is read about that axis alone.
+    skeleton = Skeleton(("Hips", "Knee"), np.array([-1, 0]), np.array([[0.0, 1.0, 0.0], [0.0, -0.5, 0.0]]),
+                        (POSITION_CHANNELS + ("Zrotation", "Xrotation", "Yrotation"), ("Xrotation",)))
+    knee = Rotation.from_euler("X", [[30.0], [40.0], [41.0]], degrees=True).as_quat()
+    rotations = np.stack([np.tile([0.0, 0.0, 0.0, 1.0], (3, 1)), knee], axis=1)
+    motion = Motion.from_root(skeleton, 30, np.zeros((3, 3)), rotations)
+    assert drop_leading_tpose(motion).n_frames == 2
+    rotations[0, 1] = Rotation.from_euler("X", 30.5, degrees=True).as_quat()
+    assert drop_leading_tpose(Motion.from_root(skeleton, 30, np.zeros((3, 3)), rotations)).n_frames == 3
 
 
 def test_reloaded_motion_equals_the_source_within_a_millimetre(db, mocap):

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from dualmotion.motion.euler import euler_degrees
 from dualmotion.motion.motion import Motion
 
 WHOLE_DEG_TOLERANCE = 1e-4
@@ -37,7 +38,7 @@ def has_leading_tpose(motion: Motion) -> bool:
         order = skeleton.rotation_order(j)
         if not order:
             continue
-        angles = Rotation.from_quat(motion.rotations[0, j]).as_euler(order, degrees=True)
+        angles = euler_degrees(motion.rotations[:1, j], order, "XYZ")
         if np.abs(angles - np.round(angles)).max() > WHOLE_DEG_TOLERANCE:
             return False
     first, second = Rotation.from_quat(motion.rotations[0]), Rotation.from_quat(motion.rotations[1])

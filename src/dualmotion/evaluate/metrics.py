@@ -12,7 +12,6 @@ joints' rotations and the mean distance between the joints' world positions.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +19,7 @@ from scipy.spatial.transform import Rotation
 
 from dualmotion.compose.matching import require_matching
 from dualmotion.errors import CompositionError
+from dualmotion.motion.euler import euler_degrees
 from dualmotion.motion.motion import Motion
 
 
@@ -57,9 +57,9 @@ def euler_mse(motion: Motion, reference: Motion) -> float:
     skeleton = motion.skeleton
     total = 0.0
     for j in range(len(skeleton)):
-        order = _full_order(skeleton.rotation_order(j))
-        a = _euler_deg(motion.rotations[:, j], order)
-        b = _euler_deg(reference.rotations[:, j], order)
+        order = skeleton.rotation_order(j)
+        a = euler_degrees(motion.rotations[:, j], order, "XYZ")
+        b = euler_degrees(reference.rotations[:, j], order, "XYZ")
         total += float(np.sum(wrap_degrees(a - b) ** 2))
     return total / (motion.n_frames * len(skeleton))
 
@@ -99,18 +99,6 @@ def wrap_degrees(angles: np.ndarray) -> np.ndarray:
     array([  -2.,  180.,  180., -179.])
     """
     return 180.0 - np.mod(180.0 - angles, 360.0)
-
-
-def _full_order(order: str) -> str:
-    return order + "".join(axis for axis in "XYZ" if axis not in order)
-
-
-def _euler_deg(quats: np.ndarray, order: str) -> np.ndarray:
-    # Gimbal lock is a property of the poses being compared, not an error:
-    # scipy still returns valid angles, so its warning is noise here.
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        return Rotation.from_quat(quats).as_euler(order, degrees=True)
 
 
 def _check_comparable(motion: Motion, reference: Motion) -> None:

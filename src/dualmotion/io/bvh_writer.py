@@ -11,13 +11,12 @@ from __future__ import annotations
 
 import os
 import tempfile
-import warnings
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from dualmotion.errors import MotionFileError
+from dualmotion.motion.euler import euler_degrees
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Skeleton
 
@@ -25,6 +24,8 @@ from dualmotion.motion.skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Ske
 NUMBER = "%.6f"
 # A joint whose translations stay this close to its OFFSET does not move (float noise).
 STILL = 1e-9
+# Rotation channels a joint lacks are added after its own in this order (BVH's usual ZXY).
+ADDED_ORDER = "ZXY"
 
 
 def write_bvh(motion: Motion, path: str | Path) -> None:
@@ -91,7 +92,7 @@ def written_channels(motion: Motion) -> list[tuple[str, ...]]:
             channels = POSITION_CHANNELS + tuple(c for c in channels if c not in POSITION_CHANNELS)
         if len(skeleton.rotation_order(j)) < 3 and not _expressible(motion.rotations[:, j], skeleton.rotation_order(j)):
             present = [c for c in channels if c in ROTATION_CHANNELS]
-            missing = [c for c in ("Zrotation", "Xrotation", "Yrotation") if c not in present]
+            missing = [f"{axis}rotation" for axis in ADDED_ORDER if f"{axis}rotation" not in present]
             channels = tuple(c for c in channels if c not in ROTATION_CHANNELS) + tuple(present + missing)
         result.append(tuple(channels))
     return result
@@ -101,15 +102,7 @@ def _expressible(quats: np.ndarray, order: str) -> bool:
     """True when every rotation turns only about the axes in ``order`` (so fewer channels lose nothing)."""
     if not len(quats):
         return True
-    return bool(np.abs(_euler_degrees(quats, order)[:, len(order):]).max() < 1e-7)
-
-
-def _euler_degrees(quats: np.ndarray, order: str) -> np.ndarray:
-    """``(F, 3)`` intrinsic angles in ``order`` completed to three axes (``'X'`` -> ``'XZY'``)."""
-    full = order + "".join(a for a in "ZXY" if a not in order)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # gimbal lock: scipy still returns a valid decomposition
-        return Rotation.from_quat(quats).as_euler(full, degrees=True)
+    return bool(np.abs(euler_degrees(quats, order, ADDED_ORDER)[:, len(order):]).max() < 1e-7)
 
 
 def depth_first(skeleton: Skeleton) -> list[int]:
@@ -159,7 +152,7 @@ def _channel_values(motion: Motion, j: int, channels: tuple[str, ...]) -> np.nda
         columns[c] = motion.translations[:, j, axis]
     order = "".join(c[0] for c in channels if c in ROTATION_CHANNELS)
     if order and motion.n_frames:
-        angles = _euler_degrees(motion.rotations[:, j], order)
+        angles = euler_degrees(motion.rotations[:, j], order, ADDED_ORDER)
         for k, axis in enumerate(order):
             columns[f"{axis}rotation"] = angles[:, k]
     return np.stack([columns[c] for c in channels], axis=1) if channels else np.zeros((motion.n_frames, 0))
