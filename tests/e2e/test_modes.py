@@ -124,7 +124,8 @@ def test_a_broken_reference_file_is_a_readable_message(browser, server, tmp_path
     toast = page.get_by_test_id("toast-error")
     toast.wait_for()
     assert "broken.bvh" in toast.inner_text()
-    assert state(page)["reference"] == 0
+    s = wait_idle(page)
+    assert s["reference"] == 0 and s["design"] is None  # no empty design left behind
     page.context.close()
 
 

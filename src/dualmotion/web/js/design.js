@@ -115,6 +115,8 @@ export class DesignStore {
   /** Keep `file` (a BVH) as the design's reference motion; resolves to the motion to show. */
   setReference(file) {
     return this.enqueue(async () => {
+      // A file that cannot be read must not leave an empty design in the list: check it first.
+      if (!this.design) await api.uploadReference(file);
       await this.created();
       return api.putReference(this.design.id, file);
     });
