@@ -33,7 +33,10 @@ class MotionErrors:
 
 
 def motion_errors(motion: Motion, reference: Motion) -> MotionErrors:
-    """All three errors of ``motion`` against ``reference``."""
+    """All three errors of ``motion`` against ``reference``.
+
+    >>> motion_errors(compose(db, design), reference.motion).position_m  # doctest: +SKIP
+    """
     return MotionErrors(euler_mse(motion, reference), geodesic_error(motion, reference),
                         position_error(motion, reference))
 

@@ -64,6 +64,9 @@ def read_asf(path: str | Path) -> AsfSkeleton:
     Honours ``:units`` (one length unit is ``1/length`` inches; angles
     ``deg`` or ``rad``), bone ``axis`` frames and ``dof`` lists, and the
     root's ``order``, ``axis``, ``position`` and ``orientation``.
+
+    >>> read_asf("/work/shared/mocap/cmu-asfamc/02.asf").length_scale  # doctest: +SKIP
+    0.05644444444444444
     """
     lines = read_text(path).split("\n")
     sections = _sections(lines, path)

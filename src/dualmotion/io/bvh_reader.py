@@ -93,6 +93,9 @@ def parse_bvh(text: str, path: str | Path = "<bvh>") -> Motion:
     """The motion in BVH ``text``, in the file's own units (no scaling).
 
     ``path`` only names the file in errors and gives the motion its name.
+
+    >>> raw = parse_bvh(decode_text(upload_bytes, "upload.bvh"), "upload.bvh")  # doctest: +SKIP
+    >>> scaled(raw, bvh_unit_scale(raw.skeleton))  # what read_bvh returns      # doctest: +SKIP
     """
     lines = text.split("\n")
     motion_at = next((n for n, t in enumerate(lines) if t.split()[:1] == ["MOTION"]), None)

@@ -52,7 +52,11 @@ def motion_format(path: str | Path) -> str:
 
 
 def subject_asf(amc: str | Path) -> Path:
-    """The ASF skeleton that goes with a CMU AMC file: ``<subject>.asf`` beside it."""
+    """The ASF skeleton that goes with a CMU AMC file: ``<subject>.asf`` beside it.
+
+    >>> subject_asf("/work/shared/mocap/cmu-asfamc/02_01.amc.gz").name  # doctest: +SKIP
+    '02.asf'
+    """
     amc = Path(amc)
     if not amc.is_file():
         raise MotionFileError(amc, None, "no such file")

@@ -16,6 +16,9 @@ def forward_kinematics(parents: np.ndarray, translations: np.ndarray,
 
     ``translations`` ``(F, J, 3)`` are local (from the parent, in the parent's
     frame); ``rotations`` ``(F, J, 4)`` are local quaternions ``(x, y, z, w)``.
+
+    >>> positions, world = forward_kinematics(m.skeleton.parents, m.translations, m.rotations)  # doctest: +SKIP
+    >>> positions[:, m.skeleton.index("LeftHand")]  # the left hand's world path              # doctest: +SKIP
     """
     f, j = translations.shape[:2]
     positions = np.empty((f, j, 3))

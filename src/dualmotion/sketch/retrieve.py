@@ -55,6 +55,9 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
     matches the stroke to the best beginning of each path (shadows while
     drawing); ``turn`` (ground space only) turns candidates to the stroke.
     Each match's placement puts the window where the stroke starts.
+
+    >>> best = query_global(db, [[400, 500], [700, 420], [900, 300]], camera, k=5)[0]  # doctest: +SKIP
+    >>> design = Design(best.window, best.placement)                                     # doctest: +SKIP
     """
     _check_k(k)
     if space not in SPACES:
@@ -86,6 +89,9 @@ def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5
 
     ``camera``'s matrix takes body-frame coordinates (origin at the centre
     of mass, facing +Z). Matches carry no placement.
+
+    >>> hand_view = local_camera(2.5, 0.0, 0.2, 800, 600)                                  # doctest: +SKIP
+    >>> design = design.with_limb("left_hand", query_local(db, "left_hand", points, hand_view)[0].window)  # doctest: +SKIP
     """
     _check_k(k)
     paths = limb_candidates(db, limb)
@@ -99,6 +105,8 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
                          k: int = 5, partial: bool = False) -> list[Match]:
     """The paper's one-stage baseline: windows whose ``limb`` path in the world, on the
     moving character placed by ``placement``, best matches a stroke in the global view.
+
+    >>> query_one_stage_limb(db, "left_hand", points, camera, best.placement, k=5)  # doctest: +SKIP
     """
     _check_k(k)
     translation, yaw = parse_placement(placement)
