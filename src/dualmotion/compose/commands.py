@@ -7,7 +7,7 @@ from pathlib import Path
 
 from dualmotion.compose.compose import compose
 from dualmotion.compose.design import Design
-from dualmotion.database import LIMBS, Database
+from dualmotion.database import LIMBS, open_database
 from dualmotion.io import write_bvh
 
 
@@ -28,7 +28,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> None:
-    db = Database.open(args.db) if args.db else Database.open_default()
+    db = open_database(args.db)
     limbs = {limb: getattr(args, limb) for limb in LIMBS if getattr(args, limb)}
     motion = compose(db, Design(args.global_window, limbs=limbs))
     write_bvh(motion, args.output)

@@ -5,6 +5,6 @@ and open the one shipped with DualMotion.
 >>> db = Database.open_default()  # doctest: +SKIP
 """
 
-from dualmotion.database.database import LIMBS, Clip, Database
+from dualmotion.database.database import LIMBS, Clip, Database, open_database
 
-__all__ = ["LIMBS", "Clip", "Database"]
+__all__ = ["LIMBS", "Clip", "Database", "open_database"]

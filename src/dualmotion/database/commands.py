@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from dualmotion.database.build import build_database
-from dualmotion.database.database import Database
+from dualmotion.database.database import Database, open_database
 from dualmotion.database.storage import FORMAT_VERSION
 from dualmotion.motion.profile import read_mapping
 
@@ -61,7 +61,7 @@ def run_build(args: argparse.Namespace) -> None:
 
 
 def run_info(args: argparse.Namespace) -> None:
-    db = Database.open(args.db) if args.db else Database.open_default()
+    db = open_database(args.db)
     info = describe(db)
     if args.json:
         print(json.dumps(info, indent=2))

@@ -68,7 +68,7 @@ class Database:
 
     @classmethod
     def open_default(cls) -> Database:
-        """The database shipped with DualMotion: every CMU ASF/AMC clip we have."""
+        """The database shipped with DualMotion: the CMU ASF/AMC clips long enough for a window."""
         if not DEFAULT_PATH.is_file():
             raise DatabaseError(f"the default database {DEFAULT_PATH} is missing; "
                                 "rebuild it with 'python -m dualmotion.database.default'")
@@ -142,3 +142,12 @@ class Database:
     def profile_of(self, w: int) -> SkeletonProfile:
         """The skeleton profile of window ``w``."""
         return self.profiles[self.clips[int(self.window_clip[w])].skeleton]
+
+
+def open_database(path: str | Path | None) -> Database:
+    """``Database.open(path)``, or the shipped default when ``path`` is None (every ``--db`` option).
+
+    >>> open_database(None).n_windows  # doctest: +SKIP
+    6669
+    """
+    return Database.open(path) if path else Database.open_default()

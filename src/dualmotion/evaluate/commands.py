@@ -6,7 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
-from dualmotion.database import Database
+from dualmotion.database import open_database
 from dualmotion.evaluate.metrics import motion_errors
 from dualmotion.io import read_motion
 
@@ -55,7 +55,7 @@ def run_study_command(args: argparse.Namespace) -> None:
     from dualmotion.evaluate.study import run_study
 
     started = time.monotonic()
-    db = Database.open(args.db) if args.db else Database.open_default()
+    db = open_database(args.db)
     references = build_references(db)
     noise = NoiseModel()
     trials = run_study(db, references, args.users, args.seed, noise)

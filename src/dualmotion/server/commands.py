@@ -50,13 +50,13 @@ def serve(args: argparse.Namespace) -> int:
     # Imported here, not at the top, so that every other command starts without the web stack.
     import uvicorn
 
-    from dualmotion.database import Database
+    from dualmotion.database import open_database
     from dualmotion.server.app import create_app
     from dualmotion.server.designs import default_path
 
     # The design store reports a file it had to move aside through logging.
     logging.basicConfig(format="dualmotion: %(message)s", level=logging.INFO)
-    app = create_app(Database.open(args.db) if args.db else Database.open_default(), args.designs or default_path())
+    app = create_app(open_database(args.db), args.designs or default_path())
     sock = listen(args.host, args.port)
     address = url(sock)
     # Printed once the socket listens: connections made from now on are answered.

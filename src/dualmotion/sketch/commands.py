@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dualmotion.database import LIMBS, Database
+from dualmotion.database import LIMBS, Database, open_database
 from dualmotion.errors import CameraError, DatabaseError, DualMotionError, StrokeError
 from dualmotion.sketch.camera import Camera
 from dualmotion.sketch.retrieve import SPACES, query_global, query_local
@@ -134,7 +134,7 @@ def _points(points) -> np.ndarray:
 
 
 def _database(args: argparse.Namespace) -> Database:
-    return Database.open(args.db) if args.db else Database.open_default()
+    return open_database(args.db)
 
 
 def _limb(args: argparse.Namespace) -> str:
