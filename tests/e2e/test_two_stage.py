@@ -199,7 +199,7 @@ def test_undo_and_redo_walk_every_step_on_the_server(session, server):
 
 def test_a_restarted_server_still_has_the_design(session, server, browser):
     page, facts = session
-    before = state(page)
+    before = wait_idle(page)  # every edit, the view's included, acknowledged before the server dies
     server.stop()
     server.start()
     listed = server.get("api/designs").json()

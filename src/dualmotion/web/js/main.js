@@ -6,7 +6,8 @@
 // For tests and debugging, `window.dualmotion.state()` returns a read-only
 // snapshot: stage, mode, limb, design id, shadows (count and on-screen
 // polylines), chosen windows, which character is drawn (rest, motion or
-// preview), frame, reference frames, pending requests. Nothing else reads it.
+// preview), frame, reference frames, pending requests and unsaved view
+// changes (0 once every edit is acknowledged). Nothing else reads it.
 
 import * as api from './api.js';
 import { bindControls, renderControls } from './control_panel.js';
@@ -142,7 +143,8 @@ function showCharacter() {
   const c = context();
   if (m && c.kind !== 'global') limbPath.show(m, c.limb, c.kind === 'local');
   else limbPath.hide();
-  if (!m && state.stage === 'local') state.stage = 'global';
+  // No stage change here: the stage follows the design (applyState), and a motion
+  // still loading (the rest pose can arrive first) must not throw the local stage away.
   refreshUi();
 }
 
@@ -545,7 +547,7 @@ window.dualmotion = Object.freeze({
       frame: player.frame, frames: player.frames, playing: player.playing,
       character: !character ? null : character.motion === rest ? 'rest' : character.motion === preview ? 'preview' : 'motion',
       timelineGhosts: timeline.count, reference: reference.motion ? reference.motion.frames : 0,
-      pending: pending + design.busy, drawing: !!session, hint: $('hint').hidden ? '' : $('hint').textContent,
+      pending: pending + design.busy + (design.cameraState ? 1 : 0), drawing: !!session, hint: $('hint').hidden ? '' : $('hint').textContent,
       camera: contextCamera(c), canvas: { width: view.size.width, height: view.size.height },
     });
   },
