@@ -24,7 +24,7 @@ import numpy as np
 from dualmotion.compose import Design, compose
 from dualmotion.database import Database
 from dualmotion.errors import DatabaseError
-from dualmotion.motion.body_paths import LIMBS, body_paths
+from dualmotion.motion.body_paths import LIMBS, body_paths, path_lengths
 from dualmotion.motion.motion import Motion
 
 
@@ -83,13 +83,13 @@ def build_references(db: Database, recipes: tuple[Recipe, ...] = RECIPES) -> lis
     references = []
     for i, recipe in enumerate(recipes):
         bodies = _described(db, recipe.body)
-        body = int(bodies[np.argmax(_path_lengths(global_paths[bodies]))])
+        body = int(bodies[np.argmax(path_lengths(global_paths[bodies]))])
         donors = _described(db, recipe.donor)
         # Grafting needs forward kinematics per window: try only the most promising.
-        lengths = _path_lengths(db.limb_trajectories(recipe.limb)[donors])
+        lengths = path_lengths(db.limb_trajectories(recipe.limb)[donors])
         shortlist = donors[np.sort(np.argsort(-lengths, kind="stable")[:SHORTLIST])]
         candidates = [_reference(db, f"R{i + 1}", recipe, body, w) for w in shortlist]
-        references.append(max(candidates, key=lambda r: _path_lengths(r.limb_body[None])[0]))
+        references.append(max(candidates, key=lambda r: path_lengths(r.limb_body[None])[0]))
     return references
 
 
@@ -101,11 +101,6 @@ def _described(db: Database, description: str) -> np.ndarray:
         raise DatabaseError(f"the study needs a clip described {description!r} at least {db.window_length} "
                             f"frames long; {db.path} has none")
     return windows
-
-
-def _path_lengths(paths: np.ndarray) -> np.ndarray:
-    """Length of each path in ``paths (N, L, D)``."""
-    return np.linalg.norm(np.diff(paths, axis=1), axis=-1).sum(axis=1)
 
 
 def _reference(db: Database, name: str, recipe: Recipe, body: int, donor: int) -> Reference:

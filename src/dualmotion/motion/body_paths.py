@@ -46,3 +46,11 @@ def body_paths(motion: Motion, profile: SkeletonProfile) -> BodyPaths:
     yaw = heading(world, profile)
     limbs = np.stack([to_body_frame(positions[:, profile.joint(limb)], com, yaw) for limb in LIMBS], axis=1)
     return BodyPaths(positions, world, com, yaw, limbs)
+
+
+def path_lengths(paths: np.ndarray) -> np.ndarray:
+    """Length ``(N,)`` of each polyline in ``paths (N, L, D)``.
+
+    >>> path_lengths(db.limb_trajectories("left_hand"))  # how far each window's hand travels  # doctest: +SKIP
+    """
+    return np.linalg.norm(np.diff(paths, axis=1), axis=-1).sum(axis=1)

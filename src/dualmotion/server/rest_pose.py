@@ -13,24 +13,23 @@ any database gives a standing person of its own skeleton.
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 
 from dualmotion.database import LIMBS, Database
+from dualmotion.motion.body_paths import path_lengths
 
 # The share of windows, by head height, counted as upright.
 UPRIGHT_SHARE = 0.1
 
 
-def _path_length(paths: np.ndarray) -> np.ndarray:
-    """``(W,)`` length of each ``(W, L, D)`` path."""
-    return np.linalg.norm(np.diff(paths, axis=1), axis=2).sum(axis=1)
-
-
+@cache  # a scan of every window (~0.1 s); a database never changes once open
 def rest_window(db: Database) -> int:
     """The index of the window whose first frame stands still and upright."""
-    movement = _path_length(db.global_trajectories())
+    movement = path_lengths(db.global_trajectories())
     for limb in LIMBS:
-        movement = movement + _path_length(db.limb_trajectories(limb))
+        movement = movement + path_lengths(db.limb_trajectories(limb))
     head_height = db.limbs[db.window_rows()[:, 0], LIMBS.index("head"), 1]
     upright = head_height >= np.quantile(head_height, 1 - UPRIGHT_SHARE)
     return int(np.flatnonzero(upright)[np.argmin(movement[upright])])
