@@ -19,11 +19,12 @@ from pathlib import Path
 import numpy as np
 
 from dualmotion.database import Database
-from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local
-from dualmotion.sketch.frechet import frechet_reference
-from dualmotion.sketch.index import global_candidates, ground_candidates, limb_candidates
-from dualmotion.sketch.retrieve import ground_query, placement_matrix, projection_query
-from dualmotion.sketch.search import search
+from dualmotion.retrieval import query_global, query_local
+from dualmotion.sketch import Camera, Orbit, local_camera
+from dualmotion.retrieval.frechet import frechet_reference
+from dualmotion.retrieval.index import global_candidates, ground_candidates, limb_candidates
+from dualmotion.retrieval.queries import ground_query, placement_matrix, projection_query
+from dualmotion.retrieval.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
 
 QUERIES = 60

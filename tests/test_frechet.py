@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from dualmotion.sketch.frechet import frechet, frechet_reference, frechet_squared
+from dualmotion.retrieval.frechet import frechet, frechet_reference, frechet_squared
 
 A = np.array
 

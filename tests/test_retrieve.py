@@ -14,10 +14,11 @@ from dualmotion.compose import place
 from dualmotion.database import LIMBS
 from dualmotion.errors import CameraError, CompositionError, DatabaseError, StrokeError
 from dualmotion.motion.mass import centre_of_mass
-from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
-from dualmotion.sketch.index import global_candidates, ground_candidates
+from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
+from dualmotion.sketch import Camera, Orbit, local_camera
+from dualmotion.retrieval.index import global_candidates, ground_candidates
 from dualmotion.sketch.stroke import resample
-from dualmotion.sketch.turn import heading_of, turn_ground
+from dualmotion.retrieval.turn import heading_of, turn_ground
 
 CAMERA = Orbit((0.0, 0.0, 0.0), 0.6, 0.7, 7.0).camera(1280, 800)
 LOCAL = local_camera(2.5, 0.4, 0.3, 800, 600)

@@ -14,12 +14,13 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from dualmotion.database import LIMBS
-from dualmotion.sketch import Camera, Orbit, local_camera, query_global, query_local, query_one_stage_limb
-from dualmotion.sketch.frechet import frechet, frechet_reference
-from dualmotion.sketch.candidates import path_length
-from dualmotion.sketch.index import ground_candidates
+from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
+from dualmotion.sketch import Camera, Orbit, local_camera
+from dualmotion.retrieval.frechet import frechet, frechet_reference
+from dualmotion.retrieval.candidates import path_length
+from dualmotion.retrieval.index import ground_candidates
 from dualmotion.sketch.stroke import clean_stroke, resample
-from dualmotion.sketch.turn import heading_of, prefix_heading
+from dualmotion.retrieval.turn import heading_of, prefix_heading
 
 N = 64
 

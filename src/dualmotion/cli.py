@@ -19,7 +19,7 @@ from dualmotion.errors import DualMotionError
 COMMAND_MODULES = [
     "dualmotion.io.commands",
     "dualmotion.database.commands",
-    "dualmotion.sketch.commands",
+    "dualmotion.retrieval.commands",
     "dualmotion.compose.commands",
     "dualmotion.evaluate.commands",
     "dualmotion.server.commands",

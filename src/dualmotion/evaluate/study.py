@@ -38,7 +38,8 @@ from dualmotion.evaluate.metrics import motion_errors
 from dualmotion.evaluate.references import Reference
 from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke
 from dualmotion.evaluate.user_cameras import global_camera, user_local_camera
-from dualmotion.sketch import Camera, Match, query_global, query_local, query_one_stage_limb
+from dualmotion.retrieval import Match, query_global, query_local, query_one_stage_limb
+from dualmotion.sketch import Camera
 
 INTERFACES = ("two-stage", "one-stage")
 K = 5

@@ -17,7 +17,7 @@ import numpy as np
 from fastapi import APIRouter, Depends, HTTPException, Query, Request, UploadFile
 from fastapi.responses import Response
 
-from dualmotion import sketch
+from dualmotion import retrieval
 from dualmotion.compose import Design, compose, place
 from dualmotion.database import LIMBS, Database
 from dualmotion.errors import DatabaseError
@@ -28,7 +28,8 @@ from dualmotion.server import models
 from dualmotion.server.display import display_response
 from dualmotion.server.reference import read_reference
 from dualmotion.server.rest_pose import rest_window
-from dualmotion.sketch import Camera, Match
+from dualmotion.retrieval import Match
+from dualmotion.sketch import Camera
 
 router = APIRouter(prefix="/api")
 
@@ -72,21 +73,21 @@ def _timed(search: Callable[..., list[Match]], *args, **kwargs) -> dict:
 @router.post("/query/global", response_model=models.QueryResult)
 def query_global(body: models.GlobalQuery, db: Db) -> dict:
     """Top-k body windows for a stroke of the centre of mass on the ground."""
-    return _timed(sketch.query_global, db, np.asarray(body.points), _camera(body.camera),
+    return _timed(retrieval.query_global, db, np.asarray(body.points), _camera(body.camera),
                   space=body.space, k=body.k, partial=body.partial)
 
 
 @router.post("/query/local", response_model=models.QueryResult)
 def query_local(body: models.LocalQuery, db: Db) -> dict:
     """Top-k limb windows for a stroke drawn in the body frame."""
-    return _timed(sketch.query_local, db, body.limb, np.asarray(body.points), _camera(body.camera),
+    return _timed(retrieval.query_local, db, body.limb, np.asarray(body.points), _camera(body.camera),
                   k=body.k, partial=body.partial)
 
 
 @router.post("/query/one-stage-limb", response_model=models.QueryResult)
 def query_one_stage_limb(body: models.OneStageLimbQuery, db: Db) -> dict:
     """The paper's one-stage baseline: a limb's world path on the placed character, in the global view."""
-    return _timed(sketch.query_one_stage_limb, db, body.limb, np.asarray(body.points), _camera(body.camera),
+    return _timed(retrieval.query_one_stage_limb, db, body.limb, np.asarray(body.points), _camera(body.camera),
                   body.placement.model_dump(), k=body.k, partial=body.partial)
 
 

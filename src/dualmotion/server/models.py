@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue
 
 from dualmotion.database import LIMBS
-from dualmotion.sketch.retrieve import FAR_PIXELS
+from dualmotion.retrieval.queries import FAR_PIXELS
 from dualmotion.sketch.stroke import MAX_STROKE_POINTS
 
 MAX_MATCHES = 50

@@ -1,17 +1,14 @@
-"""Sketch retrieval: cameras, strokes, exact top-k Fréchet search, the global and local stages.
+"""What the user sketches with: cameras (the views strokes are drawn in), orbits, strokes.
 
->>> from dualmotion.sketch import Camera, query_global, query_local
+>>> from dualmotion.sketch import Camera, local_camera
 >>> camera = Camera.look_at([0, 6, 8], [0, 0, 0], [0, 1, 0], fov_deg=50, width=1280, height=800)
->>> matches = query_global(db, points_px, camera, space="screen", k=5)  # doctest: +SKIP
->>> matches[0].to_json()["window"]                                     # doctest: +SKIP
-'02_01@40'
+>>> hand_view = local_camera(radius=2.5, azimuth=0.0, elevation=0.2, width=800, height=600)
+
+Retrieval from these strokes is :mod:`dualmotion.retrieval`.
 """
 
 from dualmotion.sketch.camera import Camera
-from dualmotion.sketch.frechet import frechet
-from dualmotion.sketch.match import Match
 from dualmotion.sketch.orbit import Orbit, local_camera
-from dualmotion.sketch.retrieve import query_global, query_local, query_one_stage_limb
+from dualmotion.sketch.stroke import clean_stroke
 
-__all__ = ["Camera", "Match", "Orbit", "frechet", "local_camera", "query_global", "query_local",
-           "query_one_stage_limb"]
+__all__ = ["Camera", "Orbit", "clean_stroke", "local_camera"]

@@ -9,7 +9,7 @@ is the database index of row ``i``.
 
 Features are intervals, one ``(low, high)`` pair per quantity, so that a
 window (``low == high``, or a box's extent) and a leaf (the span over its
-windows) are bounded by the same code; :mod:`dualmotion.sketch.bounds`
+windows) are bounded by the same code; :mod:`dualmotion.retrieval.bounds`
 gives the layouts.
 """
 
@@ -25,7 +25,7 @@ from dualmotion.database import LIMBS
 from dualmotion.errors import DatabaseError
 from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.sketch.stroke import N_SAMPLES, resample_all
-from dualmotion.sketch.turn import heading_of
+from dualmotion.retrieval.turn import heading_of
 
 # Windows per leaf: small leaves bound tightly, large ones are few to scan.
 LEAF = 32
@@ -35,7 +35,7 @@ _kept: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 @dataclass(frozen=True)
 class Candidates:
-    """Candidate curves in leaf order with their features, ready for :func:`~dualmotion.sketch.search.search`.
+    """Candidate curves in leaf order with their features, ready for :func:`~dualmotion.retrieval.search.search`.
 
     ``points (W, P, 2 | 3)`` float32; ``features (W, F)`` and
     ``leaf_features (leaves, F)``; leaf ``l`` holds rows

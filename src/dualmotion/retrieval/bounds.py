@@ -15,7 +15,7 @@ coupling must pair:
   (which no turn changes), and for single windows the stroke side of the box
   once the window's turn is known (:func:`turned_prefix_bound`).
 
-Features are ``(low, high)`` intervals (see :mod:`dualmotion.sketch.index`):
+Features are ``(low, high)`` intervals (see :mod:`dualmotion.retrieval.index`):
 
 - projected (pixels): pairs 0-2 first point x, y, z; 3-5 last point;
   6-8 the path's box. A box is drawn as the canvas box of its eight
@@ -38,8 +38,8 @@ import numpy as np
 from numba import njit
 
 from dualmotion.sketch.camera import project_point
-from dualmotion.sketch.candidates import path_length
-from dualmotion.sketch.turn import heading_of, prefix_heading, turn_ground
+from dualmotion.retrieval.candidates import path_length
+from dualmotion.retrieval.turn import heading_of, prefix_heading, turn_ground
 
 # Bounds computed along another arithmetic path than the distance (box
 # corners, a turned frame) may overshoot it by rounding; shrinking them by

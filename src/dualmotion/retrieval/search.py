@@ -3,7 +3,7 @@
 Order is ``(distance, database window index)``, so ties go to the earlier
 window. The search
 
-1. bounds every leaf of windows (:mod:`dualmotion.sketch.index`) from below;
+1. bounds every leaf of windows (:mod:`dualmotion.retrieval.index`) from below;
 2. evaluates, as a first round, the windows with the smallest bounds in
    the most promising leaves;
 3. bounds the windows of every leaf whose bound does not exceed the limit
@@ -25,10 +25,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from dualmotion.sketch.bounds import lower_bound, summarise, turned_prefix_bound
-from dualmotion.sketch.candidates import candidate_curve, path_length
-from dualmotion.sketch.frechet import frechet_squared
-from dualmotion.sketch.index import LEAF
+from dualmotion.retrieval.bounds import lower_bound, summarise, turned_prefix_bound
+from dualmotion.retrieval.candidates import candidate_curve, path_length
+from dualmotion.retrieval.frechet import frechet_squared
+from dualmotion.retrieval.index import LEAF
 
 # The first round (windows with the smallest bounds: they bring the limit
 # down most) takes one window in FIRST_SHARE, at least k, at most FIRST_ROUND.
@@ -47,9 +47,9 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     and how many windows were bounded one by one and how many built as curves.
 
     ``points``, ``features``, ``leaf_features``, ``leaf_start`` and
-    ``original`` are a :class:`~dualmotion.sketch.index.Candidates`;
+    ``original`` are a :class:`~dualmotion.retrieval.index.Candidates`;
     ``project`` and ``query`` say how a candidate becomes a curve
-    (:mod:`dualmotion.sketch.candidates`); ``stroke (n, 2)`` is resampled;
+    (:mod:`dualmotion.retrieval.candidates`); ``stroke (n, 2)`` is resampled;
     ``partial`` matches the stroke to the best prefix of each candidate.
     """
     summary = summarise(stroke, project, query)

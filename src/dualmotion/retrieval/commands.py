@@ -18,7 +18,7 @@ import numpy as np
 from dualmotion.database import LIMBS, Database, open_database
 from dualmotion.errors import CameraError, DatabaseError, DualMotionError, StrokeError
 from dualmotion.sketch.camera import Camera
-from dualmotion.sketch.retrieve import SPACES, query_global, query_local
+from dualmotion.retrieval.queries import SPACES, query_global, query_local
 from dualmotion.sketch.stroke import clean_stroke
 
 STAGES = ("global", "local")

@@ -3,7 +3,7 @@
 A candidate array is ``(W, P, 2)`` ground paths ``(x, z)`` (on ``y = 0``) or
 ``(W, P, 3)`` points, float32 as the database stores them. A query turns
 candidate ``w`` into the curve compared with the stroke in one of two ways
-(query vectors as in :mod:`dualmotion.sketch.bounds`):
+(query vectors as in :mod:`dualmotion.retrieval.bounds`):
 
 - projected: its ``P`` points through the view-projection matrix (placement
   folded in) to canvas pixels, then resampled by arc length in pixels; no
@@ -21,7 +21,7 @@ from numba import njit
 
 from dualmotion.sketch.camera import project_point
 from dualmotion.sketch.stroke import resample
-from dualmotion.sketch.turn import prefix_heading, turn_ground, wrap
+from dualmotion.retrieval.turn import prefix_heading, turn_ground, wrap
 
 
 @njit(cache=True)

@@ -11,7 +11,7 @@ projected through the camera; stroke and paths are compared in pixels.
 ``space="ground"``: the stroke is cast onto the ground and compared in
 metres with paths placed at its start and, with ``turn``, each turned about
 +Y so that its direction matches the stroke's (see
-:mod:`dualmotion.sketch.turn`; in partial mode the candidate's direction is
+:mod:`dualmotion.retrieval.turn`; in partial mode the candidate's direction is
 that of its first stroke-length metres). Local: a limb's path in the body
 frame through the local camera (whose matrix is in body-frame coordinates).
 Whatever the space, stroke and candidates are resampled by arc length to
@@ -28,14 +28,14 @@ from dualmotion.compose.placement import parse_placement
 from dualmotion.errors import CameraError, DatabaseError, StrokeError
 from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.sketch.camera import Camera, project_points
-from dualmotion.sketch.candidates import ground_yaw, path_length
-from dualmotion.sketch.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
+from dualmotion.retrieval.candidates import ground_yaw, path_length
+from dualmotion.retrieval.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
                                      world_limb_candidates)
-from dualmotion.sketch.match import Match
-from dualmotion.sketch.search import search
+from dualmotion.retrieval.match import Match
+from dualmotion.retrieval.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
-from dualmotion.sketch.threads import cores_for
-from dualmotion.sketch.turn import heading_of
+from dualmotion.retrieval.threads import cores_for
+from dualmotion.retrieval.turn import heading_of
 
 SPACES = ("screen", "ground")
 # Canvas coordinates beyond this are off any screen; clamping keeps shadows finite.
