@@ -1,8 +1,9 @@
 """The HTTP API under fuzzing: schemathesis drives every operation of the server's own OpenAPI schema.
 
 Valid and invalid requests generated from the schema (fixed examples, so CI
-repeats the same run) must never get a 5xx, and every answer must match
-what the schema promises: status, content type and body shape.
+repeats the same run) must never get a 5xx, every answer must match what
+the schema promises (status, content type and body shape), and a request
+the schema forbids (a boolean where a number belongs, say) must be refused.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from hypothesis import HealthCheck, settings
 from schemathesis.checks import not_a_server_error
 from schemathesis.specs.openapi.checks import (
     content_type_conformance,
+    negative_data_rejection,
     response_schema_conformance,
     status_code_conformance,
 )
@@ -23,7 +25,8 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from dualmotion.database import Database
 from dualmotion.server import create_app
 
-CHECKS = [not_a_server_error, response_schema_conformance, status_code_conformance, content_type_conformance]
+CHECKS = [not_a_server_error, response_schema_conformance, status_code_conformance, content_type_conformance,
+          negative_data_rejection]
 FUZZ = settings(max_examples=15, derandomize=True, database=None, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large])
 

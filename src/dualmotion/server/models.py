@@ -4,6 +4,9 @@ Every field is bounded so that a request which passes validation cannot
 make the engine overflow, allocate without limit or store garbage: finite
 numbers in sane ranges, bounded list lengths, enums for names. Unknown
 fields are refused so that a misspelt key is an error, not a silent default.
+Numbers and booleans are strict: a number field takes JSON numbers only (an
+integer too where a float belongs: JavaScript writes 0.0 as 0), never ``true``
+or ``"1"``, which pydantic's lax mode would quietly turn into 1.0.
 """
 
 from __future__ import annotations
@@ -27,13 +30,14 @@ Mode = Literal["two-stage", "one-stage"]
 Stage = Literal["global", "local"]
 
 # Shadow polylines are clipped to FAR_PIXELS, so what a query returns can be stored again.
-Pixel = Annotated[float, Field(allow_inf_nan=False, ge=-FAR_PIXELS, le=FAR_PIXELS)]
-Metres = Annotated[float, Field(allow_inf_nan=False, ge=-1e4, le=1e4)]
+Pixel = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-FAR_PIXELS, le=FAR_PIXELS)]
+Metres = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e4, le=1e4)]
 Point = tuple[Pixel, Pixel]
 Stroke = Annotated[list[Point], Field(max_length=MAX_STROKE_POINTS)]
 QueryStroke = Annotated[list[Point], Field(min_length=1, max_length=MAX_STROKE_POINTS)]
 WindowId = Annotated[str, Field(min_length=1, max_length=200, examples=["02_01@40"])]
-Rank = Annotated[int, Field(ge=1, le=MAX_MATCHES)]
+Rank = Annotated[int, Field(strict=True, ge=1, le=MAX_MATCHES)]
+Natural = Annotated[int, Field(strict=True, ge=0)]  # a frame or a revision
 
 
 class Strict(BaseModel):
@@ -43,10 +47,10 @@ class Strict(BaseModel):
 class Camera(Strict):
     """A three.js view-projection matrix (``Matrix4.elements``, column-major) and the canvas size."""
 
-    view_projection: Annotated[list[Annotated[float, Field(allow_inf_nan=False, ge=-1e9, le=1e9)]],
+    view_projection: Annotated[list[Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e9, le=1e9)]],
                                Field(min_length=16, max_length=16)]
-    width: Annotated[int, Field(ge=1, le=16384)]
-    height: Annotated[int, Field(ge=1, le=16384)]
+    width: Annotated[int, Field(strict=True, ge=1, le=16384)]
+    height: Annotated[int, Field(strict=True, ge=1, le=16384)]
 
 
 def _on_ground(translation: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -59,7 +63,7 @@ class Placement(Strict):
     """Turn the normalised window by ``yaw`` about +Y around the origin, then move it by ``translation``."""
 
     translation: Annotated[tuple[Metres, Metres, Metres], AfterValidator(_on_ground)] = (0.0, 0.0, 0.0)
-    yaw: Annotated[float, Field(allow_inf_nan=False, ge=-1e3, le=1e3)] = 0.0
+    yaw: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e3, le=1e3)] = 0.0
 
 
 class Match(Strict):
@@ -67,8 +71,8 @@ class Match(Strict):
 
     window: WindowId
     clip: Annotated[str, Field(max_length=200)]
-    start: Annotated[int, Field(ge=0)]
-    distance: Annotated[float, Field(allow_inf_nan=False, ge=0)]
+    start: Natural
+    distance: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
     polyline: Stroke
     placement: Placement | None = None
 
@@ -82,7 +86,7 @@ class StrokeQuery(Strict):
     points: QueryStroke
     camera: Camera
     k: Rank = 5
-    partial: bool = Field(False, description="match the stroke against the best prefix of each path")
+    partial: bool = Field(False, strict=True, description="match the stroke against the best prefix of each path")
 
 
 class GlobalQuery(StrokeQuery):
@@ -163,13 +167,13 @@ class NewDesign(Strict):
 
 
 class NewStep(Strict):
-    base_revision: Annotated[int, Field(ge=0)]
+    base_revision: Natural
     label: Annotated[str, Field(max_length=200)] = ""
     state: DesignState
 
 
 class CameraUpdate(Strict):
-    base_revision: Annotated[int, Field(ge=0)]
+    base_revision: Natural
     camera_state: CameraState
 
 
