@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import asyncio
 import threading
+import tomllib
+from fnmatch import fnmatch
 from pathlib import Path
 from urllib.parse import unquote
 
@@ -55,6 +57,18 @@ def test_page_modules_are_served_with_a_javascript_type(client):
     response = client.get(f"/js/{module.name}")
     assert response.status_code == 200 and response.headers["content-type"].startswith("text/javascript")
     assert response.content == module.read_bytes()
+
+
+def test_the_page_has_an_icon_served_and_packaged_with_it(client):
+    """Without one, every page load logs a 404 for /favicon.ico in the browser's console."""
+    assert '<link rel="icon" href="/favicon.svg" type="image/svg+xml">' in (WEB_DIR / "index.html").read_text()
+    icon = (WEB_DIR / "favicon.svg").read_bytes()
+    for path in ("/favicon.svg", "/favicon.ico"):  # .ico: where tools look when no page names an icon
+        response = client.get(path)
+        assert response.status_code == 200 and response.headers["content-type"] == "image/svg+xml"
+        assert response.content == icon
+    package_data = tomllib.loads((WEB_DIR.parents[2] / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
+    assert any(fnmatch("web/favicon.svg", pattern) for pattern in package_data["dualmotion"])
 
 
 @pytest.mark.parametrize("path", [

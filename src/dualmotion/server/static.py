@@ -85,6 +85,8 @@ async def serve_page(scope: Scope, receive: Receive, send: Send) -> None:
         found = None
     elif path == "/":
         found = find_file(WEB_DIR, "index.html")
+    elif path == "/favicon.ico":  # where browsers and tools look for an icon unless a page names one
+        found = find_file(WEB_DIR, "favicon.svg")
     elif path.startswith("/vendor/three/"):
         found = find_file(THREE_DIR, path.removeprefix("/vendor/three/"), THREE_FOLDERS)
     else:

@@ -29,14 +29,19 @@ function write(element, property, value) {
 
 export function renderControls(root, ui) {
   const get = (id) => root.querySelector(`[data-testid="${id}"]`);
+  // Before the first motion (the standing character) there is nothing to play or scrub.
+  const empty = ui.frames === 0;
   const play = get('play');
-  if (write(play, 'ariaLabel', ui.playing ? 'Pause' : 'Play')) {
-    play.querySelector('use').setAttribute('href', ui.playing ? '#i-pause' : '#i-play');
+  write(play, 'disabled', empty);
+  const label = empty ? 'Nothing to play yet' : ui.playing ? 'Pause' : 'Play';
+  if (write(play, 'ariaLabel', label)) {
+    play.querySelector('use').setAttribute('href', label === 'Pause' ? '#i-pause' : '#i-play');
   }
   const frame = get('frame');
+  write(frame, 'disabled', empty);
   write(frame, 'max', String(Math.max(0, ui.frames - 1)));
   if (document.activeElement !== frame || ui.playing) write(frame, 'value', String(ui.frame));
-  write(get('frame-label'), 'textContent', `${ui.frames ? ui.frame + 1 : 0} / ${ui.frames}`);
+  write(get('frame-label'), 'textContent', empty ? '–' : `${ui.frame + 1} / ${ui.frames}`);
   write(get('timeline'), 'checked', ui.timeline);
   write(get('interval'), 'value', String(ui.interval));
   write(get('interval-label'), 'textContent', String(ui.interval));

@@ -36,6 +36,6 @@ export class Player {
   }
 
   toggle() {
-    this.playing = !this.playing;
+    if (this.frames) this.playing = !this.playing; // no motion: nothing to pause, and it plays when one comes
   }
 }
