@@ -37,9 +37,11 @@ def list_designs(store: Store) -> list[dict]:
 
 
 @router.post("", response_model=models.Design, status_code=201)
-def create_design(store: Store, body: models.NewDesign = models.NewDesign()) -> dict:
-    """A new, empty design in two-stage mode (the body may be left out)."""
-    return store.create(body.name or "Untitled design", models.DesignState().model_dump_json(by_alias=True))
+def create_design(store: Store, body: models.NewDesign = models.NewDesign(), mode: models.Mode = "two-stage") -> dict:
+    """A new, empty design (the body may be left out) in ``mode`` (query parameter, two-stage by default):
+    its first state carries the mode, so a design kept before its first stroke, or undone back to
+    it, reopens in the mode it was made in."""
+    return store.create(body.name or "Untitled design", models.DesignState(mode=mode).model_dump_json(by_alias=True))
 
 
 @router.get("/{design_id}", response_model=models.Design)

@@ -73,7 +73,7 @@ function fileForm(file) {
 export const uploadReference = (file) => post('/api/reference', fileForm(file));
 
 export const listDesigns = () => get('/api/designs');
-export const createDesign = (name) => post('/api/designs', name ? { name } : {});
+export const createDesign = (name, mode) => post(`/api/designs?mode=${mode}`, name ? { name } : {});
 export const getDesign = (id) => get(`/api/designs/${id}`);
 export const addStep = (id, body) => post(`/api/designs/${id}/steps`, body);
 // keepalive: a camera saved as the page closes still arrives.

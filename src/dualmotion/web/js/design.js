@@ -10,7 +10,7 @@
 //   await design.step('Global stroke', state);
 //   design.saveCamera(cameraState);
 //   await design.undo();
-//   const shown = await design.setReference(file);  // its DisplayMotion, or null (error reported)
+//   const shown = await design.setReference(file, 'two-stage');  // its DisplayMotion, or null (error reported)
 
 import * as api from './api.js';
 
@@ -106,18 +106,19 @@ export class DesignStore {
     clearTimeout(this.cameraTimer);
     this.cameraState = null;
     return this.enqueue(async () => {
-      await this.created();
+      await this.created(state.mode);
       const body = { base_revision: this.design.revision, label, state };
       return this.accept(await api.addStep(this.design.id, body), 'step');
     });
   }
 
-  /** Keep `file` (a BVH) as the design's reference motion; resolves to the motion to show. */
-  setReference(file) {
+  /** Keep `file` (a BVH) as the design's reference motion (creating a design in `mode` if need be);
+   * resolves to the motion to show. */
+  setReference(file, mode) {
     return this.enqueue(async () => {
       // A file that cannot be read must not leave an empty design in the list: check it first.
       if (!this.design) await api.uploadReference(file);
-      await this.created();
+      await this.created(mode);
       return api.putReference(this.design.id, file);
     });
   }
@@ -129,9 +130,10 @@ export class DesignStore {
     return this.enqueue(() => api.deleteReference(id));
   }
 
-  // Inside a queued task: the design the edit goes to, created on the first edit.
-  async created() {
-    if (!this.design) this.accept(await api.createDesign(`Sketch ${new Date().toLocaleString(undefined, NAME_TIME)}`), 'created');
+  // Inside a queued task: the design the edit goes to, created on the first edit in the
+  // page's mode, so that the design's first state (before any step, and after undoing them all) has it.
+  async created(mode) {
+    if (!this.design) this.accept(await api.createDesign(`Sketch ${new Date().toLocaleString(undefined, NAME_TIME)}`, mode), 'created');
   }
 
   /** Save the view soon: `delay` ms after the last call (drags call this on every move). */

@@ -374,7 +374,7 @@ function clearReference() {
 
 async function loadReference(file) {
   const token = ++referenceToken;
-  const m = await design.setReference(file); // null: refused, and already said so
+  const m = await design.setReference(file, state.mode); // null: refused, and already said so
   if (!m || token !== referenceToken) return;
   reference.load(m, besideCharacter());
   toast(`Reference: ${file.name}`);
