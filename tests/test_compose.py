@@ -122,8 +122,8 @@ def test_unknown_windows_and_limbs_are_errors(db):
         compose(db, Design(WALK, limbs={"left_hand": "dataset-1_punch_normal_001@5"}))
     with pytest.raises(CompositionError, match="unknown limb 'tail'"):
         Design(WALK, limbs={"tail": PUNCH})
-    with pytest.raises(CompositionError, match="unknown limb 'left_foot'"):
-        Design(WALK).with_limb("left_foot", PUNCH)
+    with pytest.raises(CompositionError, match="unknown limb 'left_leg'"):
+        Design(WALK).with_limb("left_leg", PUNCH)
     with pytest.raises(CompositionError, match="placement"):
         Design(WALK, {"translation": [0, 0], "yaw": 0})
 
@@ -136,4 +136,4 @@ def test_compose_command_writes_the_design_as_bvh(db, tmp_path, capsys):
     expected = compose(db, Design(WALK, limbs={"left_hand": PUNCH}))
     np.testing.assert_allclose(written.global_positions(), expected.global_positions(), atol=1e-4)
     assert main(["compose", "--db", str(db.path), "--global", WALK, "--head", CMU, "-o", str(out)]) == 1
-    assert "differ in joint names" in capsys.readouterr().err
+    assert "differ in joints or roles" in capsys.readouterr().err

@@ -52,7 +52,7 @@ def clip_index(db: Database, clip_id: str) -> int:
 
 def test_windows_are_index_ranges_over_per_frame_data(db):
     frames = sum(c.frames for c in db.clips)
-    assert db.com.shape == (frames, 3) and db.heading.shape == (frames,) and db.limbs.shape == (frames, 3, 3)
+    assert db.com.shape == (frames, 3) and db.heading.shape == (frames,) and db.limbs.shape == (frames, len(LIMBS), 3)
     expected = sum((c.frames - WINDOW) // STRIDE + 1 for c in db.clips)
     assert db.n_windows == expected and db.n_windows * WINDOW > 3 * frames  # windows overlap, rows do not repeat
     for w in range(db.n_windows):
@@ -157,7 +157,7 @@ def test_window_motion_starts_over_the_origin_and_matches_the_stored_features(db
         yaw = heading(world, profile)
         assert np.abs(np.angle(np.exp(1j * (yaw - db.heading[rows])))).max() < 1e-3
         for k, limb in enumerate(LIMBS):
-            local = to_body_frame(positions[:, profile.joint(limb)], com, yaw)
+            local = to_body_frame(positions[:, profile.end(limb)], com, yaw)
             np.testing.assert_allclose(local, db.limb_trajectories(limb)[w], atol=2e-3)
 
 
@@ -165,9 +165,12 @@ def test_trajectories_start_at_the_origin_and_limbs_are_body_frame(db):
     paths = db.global_trajectories()
     assert paths.shape == (db.n_windows, WINDOW, 2)
     np.testing.assert_array_equal(paths[:, 0], 0)
-    head, left, right = (db.limb_trajectories(limb) for limb in LIMBS)
-    assert left.shape == (db.n_windows, WINDOW, 3)
+    head, left, right, left_foot, right_foot = (db.limb_trajectories(limb) for limb in LIMBS)
+    assert left.shape == left_foot.shape == (db.n_windows, WINDOW, 3)
     assert np.mean(left[..., 0] > 0) > 0.99 and np.mean(right[..., 0] < 0) > 0.99 and np.all(head[..., 1] > 0.3)
+    # Ankles hang below the centre of mass, mostly on their own side.
+    assert np.mean(left_foot[..., 1] < -0.4) > 0.95 and np.mean(right_foot[..., 1] < -0.4) > 0.95
+    assert np.mean(left_foot[..., 0] > right_foot[..., 0]) > 0.9
     with pytest.raises(DatabaseError, match="unknown limb 'tail'"):
         db.limb_trajectories("tail")
 

@@ -189,7 +189,7 @@ class Copies:
         self.window_ids = [f"c{w}@0" for w in range(self.n_windows)]
         self.window_clip = np.arange(self.n_windows)
         self.window_start = np.zeros(self.n_windows, int)
-        self.clips = [type("Clip", (), {"id": f"c{w}"}) for w in range(self.n_windows)]
+        self.clips = [type("Clip", (), {"id": f"c{w}", "description": ""}) for w in range(self.n_windows)]
 
     def global_trajectories(self):
         return self.paths

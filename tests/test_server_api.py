@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
+from dualmotion.database import LIMBS
 from dualmotion.io import parse_bvh
 from dualmotion.server import create_app
 from dualmotion.server.rest_pose import rest_window
@@ -39,7 +40,7 @@ def test_info_describes_the_default_database(client, db):
     info = client.get("/api/info").json()
     assert info == {"clips": len(db.clips), "windows": db.n_windows, "frames": int(db.com.shape[0]),
                     "fps": db.fps, "window_length": db.window_length, "skeletons": len(db.skeletons),
-                    "limbs": ["head", "left_hand", "right_hand"]}
+                    "limbs": ["head", "left_hand", "right_hand", "left_foot", "right_foot"]}
     assert info["windows"] > 1000 and info["window_length"] == 100
 
 
@@ -51,7 +52,7 @@ def test_window_motion_has_display_shapes_and_applies_the_placement(client, db):
     assert len(plain["parents"]) == joints and plain["parents"][0] == -1
     assert np.array(plain["positions"]).shape == (frames, joints, 3)
     assert np.array(plain["com"]).shape == (frames, 3) and len(plain["heading"]) == frames
-    assert set(plain["limbs"]) == {"head", "left_hand", "right_hand"}
+    assert set(plain["limbs"]) == set(LIMBS)
     assert all(np.array(path).shape == (frames, 3) for path in plain["limbs"].values())
     # The window is normalised: its centre of mass starts above the origin, feet on the floor.
     com = np.array(plain["com"])
@@ -71,7 +72,7 @@ def test_window_motion_shows_what_retrieval_searches(client, db):
     """The page draws the very paths the queries match: the database's own limb paths, COM and heading."""
     w = 1234
     shown = client.get(f"/api/windows/{db.window_ids[w]}/motion", params={"x": 3.0, "z": 1.0, "yaw": 1.0}).json()
-    for limb in ("head", "left_hand", "right_hand"):
+    for limb in LIMBS:
         assert np.allclose(shown["limbs"][limb], db.limb_trajectories(limb)[w], atol=2e-4)
     turn = np.angle(np.exp(1j * (np.array(shown["heading"]) - 1.0 - db.heading[db.window_rows()[w]])))
     assert np.abs(turn).max() < 2e-4

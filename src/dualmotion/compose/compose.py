@@ -1,10 +1,11 @@
-"""Turn a design into one motion: place the body's window, graft the limbs' windows."""
+"""Turn a design into one motion: place the body's window, graft the limbs' windows, keep it on the floor."""
 
 from __future__ import annotations
 
 from dataclasses import replace
 
-from dualmotion.compose.design import Design
+from dualmotion.compose.design import FEET, Design
+from dualmotion.compose.floor_contact import floor_lift, lifted, lowest_foot
 from dualmotion.compose.graft import graft
 from dualmotion.compose.placement import place
 from dualmotion.database import Database
@@ -17,27 +18,38 @@ def compose(db: Database, design: Design) -> Motion:
 
     The body keeps its root trajectory and every joint outside the replaced
     chains; each chain (``profile.chain(limb)``) takes its window's local
-    rotations frame by frame. Windows whose skeletons differ in topology
-    raise :class:`CompositionError` naming both.
+    rotations frame by frame, joint for joint by role when the window has
+    another skeleton. A grafted leg keeps the body's floor contact
+    (:mod:`~dualmotion.compose.floor_contact`). Windows whose chains'
+    roles differ from the body's raise :class:`CompositionError` naming both.
 
     >>> db = Database.open_default()                                               # doctest: +SKIP
     >>> motion = compose(db, Design("02_01@0", limbs={"left_hand": "14_02@120"}))  # doctest: +SKIP
     >>> write_bvh(motion, "boxing-walk.bvh")                                       # doctest: +SKIP
     """
+    body, motion = assemble(db, design)
+    if FEET & design.limbs.keys():
+        profile = db.profile_of(db.window_index(design.global_window))
+        motion = lifted(motion, floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile)))
+    return motion
+
+
+def assemble(db: Database, design: Design) -> tuple[Motion, Motion]:
+    """``(body, grafted)``: the placed body window, and it with the design's limbs grafted, not yet lifted."""
     g = _window_index(db, design.global_window, "global")
     profile = db.profile_of(g)
-    motion = place(db.window_motion(g), design.placement)
+    body = place(db.window_motion(g), design.placement)
+    motion = body
     for limb, window in design.limbs.items():
         w = _window_index(db, window, limb)
-        donor = db.window_motion(w)
-        if not donor.skeleton.same_topology(motion.skeleton):
+        donor_profile = db.profile_of(w)
+        if donor_profile.chain_roles(limb) != profile.chain_roles(limb):
             raise CompositionError(
-                f"cannot graft the {limb} of {window} onto {design.global_window}: the skeleton of "
-                f"{_skeleton_source(db, w)} and the skeleton of {_skeleton_source(db, g)} differ "
-                "in joint names or hierarchy")
-        motion = graft(motion, donor, profile.chain(limb))
+                f"cannot graft the {limb} of {window} onto {design.global_window}: the {limb} chain of "
+                f"{_skeleton_source(db, w)} and that of {_skeleton_source(db, g)} differ in joints or roles")
+        motion = graft(motion, db.window_motion(w), profile.chain(limb), donor_profile.chain(limb))
     picks = "".join(f" + {limb} {window}" for limb, window in design.limbs.items())
-    return replace(motion, name=f"{design.global_window}{picks}")
+    return body, replace(motion, name=f"{design.global_window}{picks}")
 
 
 def _window_index(db: Database, window_id: str, role: str) -> int:

@@ -22,6 +22,9 @@ from dualmotion.compose.placement import IDENTITY, parse_placement
 from dualmotion.database import LIMBS
 from dualmotion.errors import CompositionError
 
+# The limbs whose chains are legs: grafting one keeps the body on the floor.
+FEET = frozenset({"left_foot", "right_foot"})
+
 
 @dataclass(frozen=True)
 class Design:

@@ -6,15 +6,16 @@ from dualmotion.errors import CompositionError
 from dualmotion.motion.motion import Motion
 
 
-def require_matching(a: Motion, b: Motion, action: str) -> None:
-    """CompositionError unless ``a`` and ``b`` share a skeleton topology, frame count and rate.
+def require_matching(a: Motion, b: Motion, action: str, same_skeleton: bool = True) -> None:
+    """CompositionError unless ``a`` and ``b`` share a frame count, a rate and (``same_skeleton``) a
+    skeleton topology.
 
     ``action`` says what was being attempted, for the message:
 
     >>> require_matching(walk, cmu_run, "graft 'run' onto 'walk'")  # doctest: +SKIP
     CompositionError: cannot graft 'run' onto 'walk': skeleton of 'run' (31 joints, root 'Hips') ...
     """
-    if not a.skeleton.same_topology(b.skeleton):
+    if same_skeleton and not a.skeleton.same_topology(b.skeleton):
         raise CompositionError(
             f"cannot {action}: skeleton of {_describe(a)} and skeleton of {_describe(b)} "
             "differ in joint names or hierarchy")

@@ -127,6 +127,26 @@ class Database:
         translations[:, moving] = stored[start:stop]
         return Motion(skeleton, self.fps, translations, rotations, clip.id)
 
+    def joint_rotations(self, skeleton: int, joints: list[int]) -> tuple[np.ndarray, np.ndarray]:
+        """Every frame of every clip of skeleton ``skeleton``: their rows ``(n,)`` in the per-frame
+        arrays and the local rotations ``(n, len(joints), 4)`` of ``joints`` (unit float32 quaternions).
+
+        >>> rows, quats = db.joint_rotations(0, db.profiles[0].chain("left_hand"))  # doctest: +SKIP
+        """
+        clips = [c for c, clip in enumerate(self.clips) if clip.skeleton == skeleton]
+        size = len(self.skeletons[skeleton])
+        rows = [np.arange(self.clips[c].frame_offset, self.clips[c].frame_offset + self.clips[c].frames)
+                for c in clips]
+        stored = [self._rotations[self._rotation_offset[c]:self._rotation_offset[c] + self.clips[c].frames * size]
+                  .reshape(-1, size, 4)[:, joints] for c in clips]
+        if not clips:
+            return np.zeros(0, np.int64), np.zeros((0, len(joints), 4), np.float32)
+        quats = np.concatenate(stored).astype(np.float32)
+        norms = np.linalg.norm(quats, axis=-1, keepdims=True)
+        if not norms.all():
+            raise DatabaseError(f"{self.path}: damaged database (zero rotations)")
+        return np.concatenate(rows), quats / norms
+
     def window_motion(self, w: int) -> Motion:
         """Window ``w`` normalised: its centre of mass starts above the origin
         (x = z = 0), floor at y = 0, heading as captured."""

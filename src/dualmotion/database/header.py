@@ -85,7 +85,8 @@ def _decode(header: dict, arrays: dict[str, np.ndarray]) -> Contents:
     stride = _whole(header["stride"], "stride", 1)
     sources = [_typed(str, s, "a source") for s in _typed(list, header["sources"], "sources")]
     if header["limbs"] != list(LIMBS):
-        raise ValueError(f"limbs are {header['limbs']!r}, expected {list(LIMBS)}")
+        raise ValueError(f"it stores the paths of {header['limbs']!r}, this DualMotion needs {list(LIMBS)}: "
+                         "an older build; build it again with 'dualmotion db build'")
     for name, (dtype, trailing) in ARRAYS.items():
         if name not in arrays or arrays[name].dtype != np.dtype(dtype) or arrays[name].shape[1:] != trailing:
             raise ValueError(f"array {name!r} is missing or not {dtype} (N, {', '.join(map(str, trailing))})")

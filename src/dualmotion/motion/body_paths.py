@@ -16,10 +16,8 @@ from dualmotion.motion.body_frame import heading, to_body_frame
 from dualmotion.motion.kinematics import forward_kinematics
 from dualmotion.motion.mass import centre_of_mass
 from dualmotion.motion.motion import Motion
-from dualmotion.motion.profile import SkeletonProfile
+from dualmotion.motion.profile import LIMBS, SkeletonProfile
 
-# The limbs the local stage edits, in the order databases store them.
-LIMBS = ("head", "left_hand", "right_hand")
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,7 +28,7 @@ class BodyPaths:
     world_rotations: np.ndarray  # (F, J, 4) world joint rotations
     com: np.ndarray  # (F, 3) centre of mass
     heading: np.ndarray  # (F,) yaw about +Y
-    limbs: np.ndarray  # (F, 3, 3) head, left hand, right hand relative to the centre of mass, body frame
+    limbs: np.ndarray  # (F, 5, 3) each limb's end (LIMBS order) relative to the centre of mass, body frame
 
 
 def body_paths(motion: Motion, profile: SkeletonProfile) -> BodyPaths:
@@ -44,7 +42,7 @@ def body_paths(motion: Motion, profile: SkeletonProfile) -> BodyPaths:
     positions, world = forward_kinematics(skeleton.parents, motion.translations, motion.rotations)
     com = centre_of_mass(positions, profile)
     yaw = heading(world, profile)
-    limbs = np.stack([to_body_frame(positions[:, profile.joint(limb)], com, yaw) for limb in LIMBS], axis=1)
+    limbs = np.stack([to_body_frame(positions[:, profile.end(limb)], com, yaw) for limb in LIMBS], axis=1)
     return BodyPaths(positions, world, com, yaw, limbs)
 
 

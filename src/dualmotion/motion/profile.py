@@ -39,6 +39,7 @@ where the roles given override detection and the rest are still detected::
 
 from __future__ import annotations
 
+import itertools
 import json
 import re
 from dataclasses import dataclass, fields
@@ -49,8 +50,13 @@ from dualmotion.motion.skeleton import Skeleton
 
 ARM = ("clavicle", "shoulder", "elbow", "hand")
 LEG = ("hip", "knee", "ankle", "toe")
-# The limbs a local stage replaces, and the role where each one's chain starts.
-LIMB_CHAIN_STARTS = {"head": "neck", "left_hand": "left_clavicle", "right_hand": "right_clavicle"}
+# The limbs a local stage replaces, in the order databases store their paths: the role where
+# each one's chain starts, and the role whose path the user draws (a foot is drawn at its ankle).
+LIMB_CHAIN_STARTS = {"head": "neck", "left_hand": "left_clavicle", "right_hand": "right_clavicle",
+                     "left_foot": "left_hip", "right_foot": "right_hip"}
+LIMB_ENDS = {"head": "head", "left_hand": "left_hand", "right_hand": "right_hand",
+             "left_foot": "left_ankle", "right_foot": "right_ankle"}
+LIMBS = tuple(LIMB_CHAIN_STARTS)
 
 SIDE_PATTERNS = {
     "left": re.compile(r"^(Left|L(?=[A-Z_])|l(?=[a-z]))|(^|_)L(_|$)"),
@@ -113,10 +119,23 @@ class SkeletonProfile:
     def chain(self, limb: str) -> list[int]:
         """Joint indices a ``limb`` window replaces: ``head`` (the neck and
         everything below it), ``left_hand`` or ``right_hand`` (the clavicle and
-        everything below it), in skeleton order."""
-        if limb not in LIMB_CHAIN_STARTS:
-            raise ProfileError(f"unknown limb {limb!r}; limbs are {', '.join(LIMB_CHAIN_STARTS)}")
-        return self.skeleton.descendants(self.joint(LIMB_CHAIN_STARTS[limb]))
+        everything below it), ``left_foot`` or ``right_foot`` (the hip, that is
+        the thigh, and everything below it), in skeleton order."""
+        return self.skeleton.descendants(self.joint(LIMB_CHAIN_STARTS[_limb(limb)]))
+
+    def end(self, limb: str) -> int:
+        """Index of the joint whose path stands for ``limb``: the head, a hand, or a foot's ankle."""
+        return self.joint(LIMB_ENDS[_limb(limb)])
+
+    def chain_roles(self, limb: str) -> tuple[tuple[str | None, int], ...]:
+        """What grafting by roles compares: for each joint of ``chain(limb)``, its role (None
+        for joints no role names, such as fingers) and its parent's position in the chain
+        (-1 for the chain's first joint). Two skeletons whose chains have equal roles can
+        take each other's local rotations joint for joint."""
+        chain = self.chain(limb)
+        role_of = {self.joint(role): role for role in ROLES}
+        parents = self.skeleton.parents
+        return tuple((role_of.get(j), chain.index(parents[j]) if parents[j] in chain else -1) for j in chain)
 
 
 ROLES = tuple(f.name for f in fields(SkeletonProfile))[1:]
@@ -126,6 +145,12 @@ MAPPING_HELP = (
     f"(roles: {', '.join(ROLES)}; see dualmotion/motion/profiles/cmu-asf.json), "
     "and pass it with --mapping FILE"
 )
+
+
+def _limb(limb: str) -> str:
+    if limb not in LIMB_CHAIN_STARTS:
+        raise ProfileError(f"unknown limb {limb!r}; limbs are {', '.join(LIMBS)}")
+    return limb
 
 
 def detect_profile(skeleton: Skeleton, mapping: dict[str, str] | None = None) -> SkeletonProfile:
@@ -264,8 +289,8 @@ def _check(profile: SkeletonProfile) -> None:
         for upper, lower in zip(chain, chain[1:]):
             if profile.joint(upper) not in _ancestors(s, profile.joint(lower))[1:]:
                 problems.append(f"{lower} {names[lower]!r} is not below {upper} {names[upper]!r}")
-    limbs = {limb: set(profile.chain(limb)) for limb in LIMB_CHAIN_STARTS}
-    for a, b in (("head", "left_hand"), ("head", "right_hand"), ("left_hand", "right_hand")):
+    limbs = {limb: set(profile.chain(limb)) for limb in LIMBS}
+    for a, b in itertools.combinations(LIMBS, 2):
         if limbs[a] & limbs[b]:
             shared = ", ".join(s.names[j] for j in sorted(limbs[a] & limbs[b]))
             problems.append(f"the {a} and {b} chains overlap (at {shared})")

@@ -10,6 +10,6 @@
 
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.match import Match
-from dualmotion.retrieval.queries import query_global, query_local, query_one_stage_limb
+from dualmotion.retrieval.queries import left_out, query_global, query_local, query_one_stage_limb
 
-__all__ = ["Match", "frechet", "query_global", "query_local", "query_one_stage_limb"]
+__all__ = ["Match", "frechet", "left_out", "query_global", "query_local", "query_one_stage_limb"]

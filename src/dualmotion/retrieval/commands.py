@@ -15,10 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
+from dualmotion.compose import Design, compose
 from dualmotion.database import LIMBS, Database, open_database
-from dualmotion.errors import CameraError, DatabaseError, DualMotionError, StrokeError
+from dualmotion.errors import CameraError, CompositionError, DatabaseError, DualMotionError, StrokeError
+from dualmotion.motion.body_paths import body_paths
 from dualmotion.sketch.camera import Camera
-from dualmotion.retrieval.queries import SPACES, query_global, query_local
+from dualmotion.retrieval.queries import SPACES, left_out, query_global, query_local
 from dualmotion.sketch.stroke import clean_stroke
 
 STAGES = ("global", "local")
@@ -55,6 +57,11 @@ def register(subparsers) -> None:
 def _common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--stage", choices=STAGES, required=True)
     parser.add_argument("--limb", choices=LIMBS, help="local stage: which limb")
+    parser.add_argument("--body", metavar="CLIP@START",
+                        help="local stage: the body window the limb will be grafted onto; each window's limb is "
+                             "then taken as it moves once grafted (without it, on its own clip's torso)")
+    parser.add_argument("--with", dest="with_limbs", action="append", default=[], metavar="LIMB=CLIP@START",
+                        help="with --body: a limb already chosen for the design (repeatable)")
     parser.add_argument("--db", type=Path, metavar="FILE", help="a .dmdb database (default: the shipped one)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
 
@@ -64,20 +71,23 @@ def run_query(args: argparse.Namespace) -> None:
     if points is None:
         raise StrokeError(f"{args.stroke}: a query needs \"points\"")
     db = _database(args)
+    design = _design(args)
     if args.stage == "global":
         matches = query_global(db, points, camera, space=args.space, k=args.k, partial=args.partial)
     else:
-        matches = query_local(db, _limb(args), points, camera, k=args.k, partial=args.partial)
+        matches = query_local(db, _limb(args), points, camera, k=args.k, partial=args.partial, design=design)
     if args.json:
         print(json.dumps([m.to_json() for m in matches]))
         return
     unit = "m" if args.stage == "global" and args.space == "ground" else "px"
-    print(f"{'rank':>4}  {'window':<16} {'distance':>12}  placement")
+    print(f"{'rank':>4}  {'window':<16} {'distance':>12}  {'placement':<28} description")
     for rank, m in enumerate(matches, 1):
         where = "-" if m.placement is None else (
             "x={:.2f} z={:.2f} yaw={:.1f}°".format(m.placement["translation"][0], m.placement["translation"][2],
                                                   np.degrees(m.placement["yaw"])))
-        print(f"{rank:>4}  {m.window:<16} {m.distance:>9.3f} {unit:<2}  {where}")
+        print(f"{rank:>4}  {m.window:<16} {m.distance:>9.3f} {unit:<2}  {where:<28} {m.description}")
+    if design is not None and (missing := left_out(db, args.limb, design)).windows:
+        print(f"left out: {missing.reason}")
 
 
 def run_trajectory(args: argparse.Namespace) -> None:
@@ -88,8 +98,13 @@ def run_trajectory(args: argparse.Namespace) -> None:
         start = np.zeros(3) if points is None else camera.unproject_to_ground(points[:1])[0]
         path = db.global_trajectories()[w].astype(float)
         world = np.column_stack([path[:, 0] + start[0], np.zeros(len(path)), path[:, 1] + start[2]])
-    else:
+    elif (design := _design(args)) is None:
         world = db.limb_trajectories(_limb(args))[w].astype(float)
+    else:
+        limb = _limb(args)
+        body = design.without_limb(limb)
+        motion = compose(db, body.with_limb(limb, args.window))
+        world = body_paths(motion, db.profile_of(db.window_index(body.global_window))).limbs[:, LIMBS.index(limb)]
     pixels, in_front = camera.project(world)
     if not in_front.all():
         raise CameraError(f"{args.stroke_camera}: window {args.window}'s trajectory passes behind the camera's eye "
@@ -135,6 +150,23 @@ def _points(points) -> np.ndarray:
 
 def _database(args: argparse.Namespace) -> Database:
     return open_database(args.db)
+
+
+def _design(args: argparse.Namespace) -> Design | None:
+    """The design ``--body`` and ``--with`` name (local stage), or None."""
+    if args.body is None:
+        if args.with_limbs:
+            raise CompositionError("--with needs --body: the limbs are chosen for a body")
+        return None
+    if args.stage != "local":
+        raise CompositionError("--body is for --stage local: the global stage chooses the body")
+    limbs = {}
+    for given in args.with_limbs:
+        limb, equals, window = given.partition("=")
+        if not equals or not window:
+            raise CompositionError(f"--with {given!r}: give LIMB=CLIP@START, for example left_hand=14_02@10")
+        limbs[limb] = window
+    return Design(args.body, limbs=limbs)
 
 
 def _limb(args: argparse.Namespace) -> str:

@@ -40,7 +40,8 @@ class Candidates:
     ``points (W, P, 2 | 3)`` float32; ``features (W, F)`` and
     ``leaf_features (leaves, F)``; leaf ``l`` holds rows
     ``leaf_start[l] : leaf_start[l + 1]``; row ``i`` is database window
-    ``original[i]``, and database window ``w`` is row ``row_of[w]``.
+    ``original[i]``, and database window ``w`` is row ``row_of[w]`` (-1 if
+    it is not among the candidates).
     """
 
     points: np.ndarray
@@ -109,15 +110,22 @@ def _projected(paths: np.ndarray) -> Candidates:
 
 def _leafed(points: np.ndarray, features: np.ndarray, keys: np.ndarray) -> Candidates:
     order = _kd_order(keys)
-    features = np.ascontiguousarray(features[order])
-    leaf_start = np.append(np.arange(0, len(order), LEAF), len(order)).astype(np.int64)
-    # (low, high) pairs: a leaf spans its windows' lowest low and highest high.
-    leaf_features = np.minimum.reduceat(features, leaf_start[:-1], axis=0)
-    leaf_features[:, 1::2] = np.maximum.reduceat(features[:, 1::2], leaf_start[:-1], axis=0)
-    row_of = np.empty(len(order), np.int64)
-    row_of[order] = np.arange(len(order))
-    return Candidates(np.ascontiguousarray(points[order]), features, leaf_features, leaf_start,
-                      order.astype(np.int64), row_of)
+    return in_leaves(np.ascontiguousarray(points[order]), np.ascontiguousarray(features[order]), order, len(order))
+
+
+def in_leaves(points: np.ndarray, features: np.ndarray, original: np.ndarray, n_windows: int) -> Candidates:
+    """Candidates whose rows are already in leaf order: row ``i`` is database window ``original[i]``
+    of ``n_windows``; every ``LEAF`` rows make a leaf."""
+    leaf_start = np.append(np.arange(0, len(points), LEAF), len(points)).astype(np.int64)
+    leaf_features = features[:0].copy()
+    if len(points):
+        # (low, high) pairs: a leaf spans its windows' lowest low and highest high.
+        leaf_features = np.minimum.reduceat(features, leaf_start[:-1], axis=0)
+        leaf_features[:, 1::2] = np.maximum.reduceat(features[:, 1::2], leaf_start[:-1], axis=0)
+    original = np.asarray(original, np.int64)
+    row_of = np.full(n_windows, -1, np.int64)  # -1: not a candidate
+    row_of[original] = np.arange(len(original))
+    return Candidates(points, features, leaf_features, leaf_start, original, row_of)
 
 
 def _kd_order(keys: np.ndarray) -> np.ndarray:

@@ -11,11 +11,15 @@ import numpy as np
 class Match:
     """A window retrieved for a stroke.
 
-    ``distance`` is the Fréchet distance to the stroke (pixels, or metres for
+    ``description`` is its clip's (``''`` when the database has none);
+    ``distance`` the Fréchet distance to the stroke (pixels, or metres for
     a ground-space query); ``polyline (P, 2)`` the placed candidate's frames
     in the stroke's canvas pixels, for drawing its shadow (points behind the
     eye left out); ``placement`` ``{"translation": [x, 0, z], "yaw": radians}``
-    for the global stage and the one-stage baseline, None for a limb.
+    for the global stage and the one-stage baseline, None for a limb;
+    ``path (L, 3)`` a limb's frames in the body frame (metres), for drawing
+    its shadow under any camera, None for the global stage and the one-stage
+    baseline.
 
     >>> match.to_json()["window"]  # doctest: +SKIP
     '02_01@40'
@@ -23,12 +27,15 @@ class Match:
 
     window: str
     clip: str
+    description: str
     start: int
     distance: float
     polyline: np.ndarray
     placement: dict | None
+    path: np.ndarray | None = None
 
     def to_json(self) -> dict:
         """The CLI's and the server's form: plain numbers and lists."""
-        return {"window": self.window, "clip": self.clip, "start": self.start, "distance": self.distance,
-                "polyline": self.polyline.tolist(), "placement": self.placement}
+        return {"window": self.window, "clip": self.clip, "description": self.description, "start": self.start,
+                "distance": self.distance, "polyline": self.polyline.tolist(), "placement": self.placement,
+                "path": None if self.path is None else np.round(self.path, 6).tolist()}

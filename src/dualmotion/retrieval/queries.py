@@ -25,10 +25,12 @@ from collections.abc import Mapping
 import numpy as np
 
 from dualmotion.compose.placement import parse_placement
-from dualmotion.errors import CameraError, DatabaseError, StrokeError
+from dualmotion.compose.design import Design
+from dualmotion.errors import CameraError, CompositionError, DatabaseError, StrokeError
 from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.sketch.camera import Camera, project_points
 from dualmotion.retrieval.candidates import ground_yaw, path_length
+from dualmotion.retrieval.grafted import LeftOut, grafted_candidates
 from dualmotion.retrieval.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
                                      world_limb_candidates)
 from dualmotion.retrieval.match import Match
@@ -83,43 +85,75 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
     return _matches(db, found, distances, polylines, placements)
 
 
-def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5,
-                partial: bool = False) -> list[Match]:
+def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5, partial: bool = False,
+                design: Design | None = None) -> list[Match]:
     """The ``k`` windows whose ``limb`` path (body frame) best matches a stroke under the local camera.
 
     ``camera``'s matrix takes body-frame coordinates (origin at the centre
-    of mass, facing +Z). Matches carry no placement.
+    of mass, facing +Z). With ``design``, each window is judged as it will
+    be once grafted onto that design's body (its torso, bone lengths, other
+    limbs, centre of mass and heading; the design's own ``limb`` choice is
+    ignored), so each match's ``path`` is exactly the grafted limb's; windows
+    that cannot be grafted are left out (:func:`left_out` says how many and
+    why). Without it, each window is matched on its own clip's torso, as in
+    the paper. Matches carry no placement.
 
-    >>> hand_view = local_camera(2.5, 0.0, 0.2, 800, 600)                                  # doctest: +SKIP
-    >>> design = design.with_limb("left_hand", query_local(db, "left_hand", points, hand_view)[0].window)  # doctest: +SKIP
+    >>> hand_view = local_camera(2.5, 0.0, 0.2, 800, 600)                                       # doctest: +SKIP
+    >>> best = query_local(db, "left_hand", points, hand_view, design=design)[0]                 # doctest: +SKIP
+    >>> design = design.with_limb("left_hand", best.window)  # its left hand follows best.path   # doctest: +SKIP
     """
     _check_k(k)
-    paths = limb_candidates(db, limb)
+    paths = limb_candidates(db, limb) if design is None else grafted_candidates(db, design, limb).candidates
     found, distances = _search(paths, True, projection_query(camera.view_projection, camera),
                                resample(clean_stroke(points_px), N_SAMPLES), k, partial)
     polylines = _polylines(paths, found, camera.view_projection, camera)
-    return _matches(db, found, distances, polylines, [None] * len(found))
+    paths_3d = paths.points[paths.row_of[found]].astype(float)
+    return _matches(db, found, distances, polylines, [None] * len(found), paths_3d)
 
 
-def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, placement: Mapping,
-                         k: int = 5, partial: bool = False) -> list[Match]:
+def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, placement: Mapping | None = None,
+                         k: int = 5, partial: bool = False, design: Design | None = None) -> list[Match]:
     """The paper's one-stage baseline: windows whose ``limb`` path in the world, on the
     moving character placed by ``placement``, best matches a stroke in the global view.
 
+    With ``design``, each window's limb moves as it will once grafted onto that design's body,
+    placed by the design's own placement (``placement`` is then not needed).
+
     >>> query_one_stage_limb(db, "left_hand", points, camera, best.placement, k=5)  # doctest: +SKIP
+    >>> query_one_stage_limb(db, "left_foot", points, camera, design=design)        # doctest: +SKIP
     """
     _check_k(k)
-    translation, yaw = parse_placement(placement)
-    matrix = camera.view_projection @ placement_matrix(translation, yaw_rotation(yaw).as_matrix())
-    paths = world_limb_candidates(db, limb)
+    if design is not None:
+        placement = design.placement
+        paths = grafted_candidates(db, design, limb, frame="world").candidates
+        matrix = camera.view_projection
+    elif placement is None:
+        raise CompositionError("a one-stage limb query needs the body's placement, or a design")
+    else:
+        translation, yaw = parse_placement(placement)
+        matrix = camera.view_projection @ placement_matrix(translation, yaw_rotation(yaw).as_matrix())
+        paths = world_limb_candidates(db, limb)
     found, distances = _search(paths, True, projection_query(matrix, camera),
                                resample(clean_stroke(points_px), N_SAMPLES), k, partial)
+    translation, yaw = parse_placement(placement)
     placed = {"translation": [float(v) for v in translation], "yaw": yaw}
     return _matches(db, found, distances, _polylines(paths, found, matrix, camera), [placed] * len(found))
 
 
+def left_out(db, limb: str, design: Design | None) -> LeftOut:
+    """The windows a local or one-stage query about ``design`` cannot consider, and why
+    (none without a design: every window is matched on its own torso).
+
+    >>> left_out(db, "left_hand", design).to_json()  # doctest: +SKIP
+    {'windows': 0, 'reason': ''}
+    """
+    return LeftOut(0, "") if design is None else grafted_candidates(db, design, limb).left_out
+
+
 def _search(candidates: Candidates, project: bool, query: np.ndarray, stroke: np.ndarray, k: int,
             partial: bool) -> tuple[np.ndarray, np.ndarray]:
+    if not len(candidates.points):
+        return np.zeros(0, np.int64), np.zeros(0)
     with cores_for(len(candidates.points) * WINDOW_NS):
         found, distances, _ = search(candidates.points, candidates.features, candidates.leaf_features,
                                   candidates.leaf_start, candidates.original, project, query, stroke, k,
@@ -166,10 +200,13 @@ def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, ca
     return [np.clip(p[s], -FAR_PIXELS, FAR_PIXELS) for p, s in zip(pixels, seen)]
 
 
-def _matches(db, found, distances, polylines, placements) -> list[Match]:
-    return [Match(db.window_ids[w], db.clips[int(db.window_clip[w])].id, int(db.window_start[w]), float(d),
-                  polyline, placement)
-            for w, d, polyline, placement in zip(found.tolist(), distances.tolist(), polylines, placements)]
+def _matches(db, found, distances, polylines, placements, paths=None) -> list[Match]:
+    paths = [None] * len(found) if paths is None else list(paths)
+    clips = [db.clips[int(db.window_clip[w])] for w in found.tolist()]
+    return [Match(db.window_ids[w], clip.id, clip.description, int(db.window_start[w]), float(d), polyline,
+                  placement, path)
+            for w, clip, d, polyline, placement, path in zip(found.tolist(), clips, distances.tolist(), polylines,
+                                                             placements, paths)]
 
 
 def _check_k(k: int) -> None:

@@ -29,6 +29,7 @@ from dualmotion.server.display import display_response
 from dualmotion.server.reference import read_reference
 from dualmotion.server.rest_pose import rest_window
 from dualmotion.retrieval import Match
+from dualmotion.retrieval.grafted import LeftOut
 from dualmotion.sketch import Camera
 
 router = APIRouter(prefix="/api")
@@ -63,32 +64,48 @@ def _camera(camera: models.Camera) -> Camera:
     return Camera.from_matrix(camera.view_projection, camera.width, camera.height)
 
 
-def _timed(search: Callable[..., list[Match]], *args, **kwargs) -> dict:
-    """``{"matches", "elapsed_ms"}`` of one search; the time is the search's own, without HTTP."""
+def _timed(search: Callable[[], list[Match]], left_out: LeftOut = LeftOut(0, "")) -> dict:
+    """``{"matches", "elapsed_ms", "left_out"}`` of one search; the time is the search's own, without HTTP."""
     start = perf_counter()
-    matches = search(*args, **kwargs)
-    return {"matches": [m.to_json() for m in matches], "elapsed_ms": (perf_counter() - start) * 1000}
+    matches = search()
+    return {"matches": [m.to_json() for m in matches], "elapsed_ms": (perf_counter() - start) * 1000,
+            "left_out": left_out.to_json()}
 
 
 @router.post("/query/global", response_model=models.QueryResult)
 def query_global(body: models.GlobalQuery, db: Db) -> dict:
     """Top-k body windows for a stroke of the centre of mass on the ground."""
-    return _timed(retrieval.query_global, db, np.asarray(body.points), _camera(body.camera),
-                  space=body.space, k=body.k, partial=body.partial)
+    return _timed(lambda: retrieval.query_global(db, np.asarray(body.points), _camera(body.camera),
+                                                 space=body.space, k=body.k, partial=body.partial))
 
 
 @router.post("/query/local", response_model=models.QueryResult)
 def query_local(body: models.LocalQuery, db: Db) -> dict:
-    """Top-k limb windows for a stroke drawn in the body frame."""
-    return _timed(retrieval.query_local, db, body.limb, np.asarray(body.points), _camera(body.camera),
-                  k=body.k, partial=body.partial)
+    """Top-k limb windows for a stroke drawn in the body frame; with ``design``, each window
+    judged as it will move once grafted onto that design."""
+    design = _design(db, body.design)
+    return _timed(lambda: retrieval.query_local(db, body.limb, np.asarray(body.points), _camera(body.camera),
+                                                k=body.k, partial=body.partial, design=design),
+                  retrieval.left_out(db, body.limb, design))
 
 
 @router.post("/query/one-stage-limb", response_model=models.QueryResult)
 def query_one_stage_limb(body: models.OneStageLimbQuery, db: Db) -> dict:
     """The paper's one-stage baseline: a limb's world path on the placed character, in the global view."""
-    return _timed(retrieval.query_one_stage_limb, db, body.limb, np.asarray(body.points), _camera(body.camera),
-                  body.placement.model_dump(), k=body.k, partial=body.partial)
+    design = _design(db, body.design)
+    placement = None if body.placement is None else body.placement.model_dump()
+    return _timed(lambda: retrieval.query_one_stage_limb(db, body.limb, np.asarray(body.points),
+                                                         _camera(body.camera), placement, k=body.k,
+                                                         partial=body.partial, design=design),
+                  retrieval.left_out(db, body.limb, design))
+
+
+def _design(db: Database, choice: models.DesignChoice | None) -> Design | None:
+    """The design a choice names (404 for an unknown window), or None."""
+    if choice is None:
+        return None
+    check_windows(db, choice)
+    return Design(choice.global_.window, choice.global_.placement.model_dump(), dict(choice.limbs))
 
 
 @router.get("/windows/{window_id}/motion", response_model=models.DisplayMotion)
@@ -107,8 +124,7 @@ def check_windows(db: Database, choice: models.DesignChoice) -> None:
 
 def composed(db: Database, choice: models.DesignChoice) -> Motion:
     """The motion a choice of windows makes (404 for an unknown window)."""
-    check_windows(db, choice)
-    return compose(db, Design(choice.global_.window, choice.global_.placement.model_dump(), dict(choice.limbs)))
+    return compose(db, _design(db, choice))
 
 
 def composed_display(db: Database, choice: models.DesignChoice) -> Response:

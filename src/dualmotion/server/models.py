@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue, model_validator
 
 from dualmotion.database import LIMBS
 from dualmotion.retrieval.queries import FAR_PIXELS
@@ -67,14 +67,17 @@ class Placement(Strict):
 
 
 class Match(Strict):
-    """One retrieved window (``Match.to_json()``)."""
+    """One retrieved window (``Match.to_json()``); ``path`` is a limb's in the body frame, for
+    drawing its shadow under any camera (null for a body)."""
 
     window: WindowId
     clip: Annotated[str, Field(max_length=200)]
+    description: Annotated[str, Field(max_length=1000)] = ""
     start: Natural
     distance: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
     polyline: Stroke
     placement: Placement | None = None
+    path: Annotated[list[tuple[Metres, Metres, Metres]], Field(max_length=MAX_STROKE_POINTS)] | None = None
 
 
 Matches = Annotated[list[Match], Field(max_length=MAX_MATCHES)]
@@ -93,20 +96,6 @@ class GlobalQuery(StrokeQuery):
     space: Space = "screen"
 
 
-class LocalQuery(StrokeQuery):
-    limb: Limb
-
-
-class OneStageLimbQuery(StrokeQuery):
-    limb: Limb
-    placement: Placement
-
-
-class QueryResult(BaseModel):
-    matches: list[Match]
-    elapsed_ms: float
-
-
 class GlobalChoice(Strict):
     window: WindowId
     placement: Placement = Placement()
@@ -117,6 +106,39 @@ class DesignChoice(Strict):
 
     global_: GlobalChoice = Field(alias="global")
     limbs: dict[Limb, WindowId] = {}
+
+
+DESIGN_HELP = ("the design the limb will be grafted onto: each window is matched as it will move once grafted "
+               "(its own choice for this limb is ignored); without it, each window on its own clip's torso")
+
+
+class LocalQuery(StrokeQuery):
+    limb: Limb
+    design: DesignChoice | None = Field(None, description=DESIGN_HELP)
+
+
+class OneStageLimbQuery(StrokeQuery):
+    limb: Limb
+    placement: Placement | None = Field(None, description="where the body is (not needed with a design)")
+    design: DesignChoice | None = Field(None, description=DESIGN_HELP + "; its placement places the body")
+
+    @model_validator(mode="after")
+    def _placed(self):
+        if self.placement is None and self.design is None:
+            raise ValueError("give the body's placement, or the design")
+        return self
+
+
+class LeftOut(BaseModel):
+    windows: int
+    reason: str
+
+
+class QueryResult(BaseModel):
+    matches: list[Match]
+    elapsed_ms: float
+    left_out: LeftOut = Field(description="windows the query could not consider (a design's body they "
+                                          "cannot be grafted onto), and why")
 
 
 def _small_json(value: dict[str, Any]) -> dict[str, Any]:

@@ -128,8 +128,10 @@ class Camera:
         return self.view_projection.T.ravel().tolist()
 
     def to_json(self) -> dict:
-        """``{"view_projection": [16, column-major], "width", "height"}``."""
-        return {"view_projection": self.elements(), "width": self.width, "height": self.height}
+        """``{"view_projection": [16, column-major], "width", "height"}``, a whole canvas size as integers
+        (as the HTTP API takes it)."""
+        size = [int(v) if float(v).is_integer() else v for v in (self.width, self.height)]
+        return {"view_projection": self.elements(), "width": size[0], "height": size[1]}
 
     def project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Canvas pixels ``(N, 2)`` of world points ``(N, 3)``, and which of them are in front of the eye.

@@ -1,0 +1,316 @@
+"""Candidates on the body they will be grafted onto: every window's limb path as ``compose`` will make it.
+
+Grafting window ``w``'s ``limb`` onto a design copies the window's local
+rotations along the chain; the body above the chain, its bone lengths and
+its other limbs stay. Let ``P(t)``, ``R(t)`` be the world position and
+rotation of the chain's parent joint on the design's body at frame ``t``,
+and ``X_k(r)`` chain joint ``k``'s position relative to that parent, built
+from database frame ``r``'s local rotations and the body's offsets. The
+composite's joints on the chain are ``P + R X_k``, and its centre of mass
+is the rest of the body's ``c(t)`` plus ``m_k (P + R X_k)`` over the chain's
+mass weights ``m_k``. Heading comes from the root, which no chain holds. So
+the limb's end ``e`` in the composite's body frame is
+
+    R_y(-yaw) (P + R X_e - c - M P - R sum_k m_k X_k)
+        = A(t) + B(t) v(r),   A = R_y(-yaw) ((1 - M) P - c),   B = R_y(-yaw) R,   v = X_e - sum_k m_k X_k
+
+with ``M = sum_k m_k``: one vector ``v`` per database frame, which depends
+on the body's skeleton alone (its offsets and mass weights), and one affine
+map per frame of the body. The world path (the one-stage view) is
+``P + R X_e`` plus the floor lift (:mod:`dualmotion.compose.floor_contact`),
+which a grafted leg's own foot joints decide.
+
+Per body skeleton the vectors of every database frame are computed once;
+per design (a few kept) the window paths and their index; the search then
+runs on them as on any other candidates, so its top-k is exactly what brute
+force over the grafted paths gives. A window whose skeleton's chain has
+other roles than the body's (:meth:`~dualmotion.motion.profile.SkeletonProfile.chain_roles`)
+cannot be grafted and is left out.
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+from scipy.spatial.transform import Rotation
+
+from dualmotion.compose.compose import assemble
+from dualmotion.compose.design import FEET, Design
+from dualmotion.compose.floor_contact import floor_lift, lowest_foot
+from dualmotion.database.floor import foot_joints
+from dualmotion.motion.body_frame import heading, yaw_rotation
+from dualmotion.motion.kinematics import forward_kinematics
+from dualmotion.motion.mass import mass_weights
+from dualmotion.retrieval.index import Candidates, in_leaves, limb_candidates
+
+# Designs (per database, limb and frame) whose candidates are kept: undo, redo and
+# switching limbs go back to recent ones.
+DESIGNS_KEPT = 8
+# Body skeletons (per database and limb) whose per-frame chain vectors are kept.
+SKELETONS_KEPT = 4
+FRAMES = ("body", "world")
+
+_lock = threading.Lock()
+_kept: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+@dataclass(frozen=True)
+class LeftOut:
+    """Windows a query could not consider, and why (``windows`` 0: none)."""
+
+    windows: int
+    reason: str
+
+    def to_json(self) -> dict:
+        return {"windows": self.windows, "reason": self.reason}
+
+
+@dataclass(frozen=True)
+class Grafted:
+    """A design's candidates for one limb, and the windows left out of them."""
+
+    candidates: Candidates
+    left_out: LeftOut
+
+
+def grafted_candidates(db, design: Design, limb: str, frame: str = "body") -> Grafted:
+    """Every graftable window's ``limb`` path ``(W', L, 3)`` on ``design``'s body, as ``compose`` makes it:
+    in the composite's body frame (``frame="body"``), or in the world (``"world"``, placement and floor
+    lift included). The design's own choice for ``limb``, if any, is ignored: it is what is being chosen.
+
+    >>> grafted = grafted_candidates(db, Design("05_01@0", limbs={"head": "14_02@10"}), "left_hand")  # doctest: +SKIP
+    >>> grafted.candidates.points.shape, grafted.left_out.windows                                     # doctest: +SKIP
+    ((6669, 100, 3), 0)
+    """
+    body = design.without_limb(limb)
+    key = (frame, limb, body.global_window, tuple(sorted(body.limbs.items())),
+           _placement_key(body.placement) if frame == "world" else None)
+    kept = _cache(db, "designs")
+    with _lock:
+        if key in kept:
+            kept.move_to_end(key)
+            return kept[key]
+    grafted = _build(db, body, limb, frame)
+    with _lock:
+        kept[key] = grafted
+        while len(kept) > DESIGNS_KEPT:
+            kept.popitem(last=False)
+    return grafted
+
+
+def _build(db, design: Design, limb: str, frame: str) -> Grafted:
+    g = db.window_index(design.global_window)
+    profile = db.profile_of(g)
+    body, motion = assemble(db, design)
+    chain = profile.chain(limb)
+    parent = int(profile.skeleton.parents[chain[0]])
+    positions, world = forward_kinematics(profile.skeleton.parents, motion.translations, motion.rotations)
+    P = positions[:, parent]
+    R = Rotation.from_quat(world[:, parent]).as_matrix()
+    vectors, usable = _chain_vectors(db, g, limb)
+    # Leaves in the order of the body-free index: a grafted path differs from its own-torso
+    # path mostly by the body's motion, which every window shares.
+    rows = db.window_rows()
+    order = limb_candidates(db, limb).original
+    order = order[usable[rows[order]].all(axis=1)]
+    first = rows[order, 0]
+    L = len(P)
+    no_feet = (np.zeros(L), 0, P, R, np.zeros(L), np.zeros(L))
+    if frame == "body":
+        weights = mass_weights(profile)
+        outside = np.ones(len(weights), bool)
+        outside[chain] = False
+        rest = np.einsum("fjd,j->fd", positions[:, outside], weights[outside])
+        unturn = yaw_rotation(-heading(world, profile)).as_matrix()
+        A = np.einsum("fij,fj->fi", unturn, (1 - weights[chain].sum()) * P - rest)
+        points, features = _paths(first, A, unturn @ R, vectors, BODY, *no_feet)
+    elif limb in FEET:
+        others = [j for j in foot_joints(profile) if j not in chain]
+        points, features = _paths(first, P, R, vectors, END, np.zeros(L), vectors.shape[1] - FEET_FROM, P, R,
+                                  positions[:, others, 1].min(axis=1), lowest_foot(body, profile))
+    else:
+        lift = np.zeros(L)
+        if FEET & design.limbs.keys():
+            lift = floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile))
+        points, features = _paths(first, P, R, vectors, END, lift, *no_feet[1:])
+    return Grafted(in_leaves(points, features, order, db.n_windows), _left_out(db, order, limb, g))
+
+
+# What _chain_vectors gives per database frame, in this order: the limb's end X_e, the body-frame
+# vector v, then the chain's foot joints (a leg's ankle and below).
+END, BODY, FEET_FROM = 0, 1, 2
+
+
+@njit(parallel=True, cache=True)
+def _paths(first, A, B, vectors, which, lift, feet, P, R, rest_low, body_low):
+    """Points ``A[t] + B[t] vectors[first[i] + t, which] + lift`` for every window ``i`` (float32) and
+    their features (first point, last point, box, as :mod:`~dualmotion.retrieval.bounds` reads them).
+    The lift is ``lift[t]`` or, with ``feet`` foot vectors, the floor lift they decide through ``P``, ``R``
+    against the other foot's lowest ``rest_low`` and the body's own ``body_low``."""
+    n, length = len(first), len(A)
+    points = np.empty((n, length, 3), np.float32)
+    features = np.empty((n, 18))
+    for i in prange(n):
+        for t in range(length):
+            r = first[i] + t
+            up = lift[t]
+            if feet:
+                low = rest_low[t]
+                for k in range(FEET_FROM, FEET_FROM + feet):
+                    low = min(low, P[t, 1] + R[t, 1, 0] * vectors[r, k, 0] + R[t, 1, 1] * vectors[r, k, 1]
+                              + R[t, 1, 2] * vectors[r, k, 2])
+                up = floor_lift(low, body_low[t])
+            for d in range(3):
+                points[i, t, d] = (A[t, d] + B[t, d, 0] * vectors[r, which, 0] + B[t, d, 1] * vectors[r, which, 1]
+                                   + B[t, d, 2] * vectors[r, which, 2] + (up if d == 1 else 0.0))
+        for d in range(3):
+            x0, x1 = np.float64(points[i, 0, d]), np.float64(points[i, length - 1, d])
+            features[i, 2 * d] = features[i, 2 * d + 1] = x0
+            features[i, 6 + 2 * d] = features[i, 7 + 2 * d] = x1
+            low, high = np.inf, -np.inf
+            for t in range(length):
+                low, high = min(low, np.float64(points[i, t, d])), max(high, np.float64(points[i, t, d]))
+            features[i, 12 + 2 * d], features[i, 13 + 2 * d] = low, high
+    return points, features
+
+
+def _chain_vectors(db, g: int, limb: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(vectors (N, 2 + f, 3) float32, usable (N,))``: per database frame, the limb's chain with the
+    bones of window ``g``'s skeleton (relative to the chain's parent joint, in its frame), and whether
+    the frame's skeleton can be grafted onto it at all."""
+    profile = db.profile_of(g)
+    key = (limb, db.clips[int(db.window_clip[g])].skeleton)
+    kept = _cache(db, "skeletons")
+    with _lock:
+        if key in kept:
+            kept.move_to_end(key)
+            return kept[key]
+    chain = profile.chain(limb)
+    rows, frames = _chain_frames(db, limb, profile.chain_roles(limb))
+    # Joint k is the sum of the offsets on its way from the chain's start, each turned by its
+    # parent's frame: X_k = sum over a on the way to k of frames[:, a] @ offset_a.
+    on_way = np.array([[a in _way(profile, chain, k) for a in range(len(chain))] for k in range(len(chain))], float)
+    end = on_way[chain.index(profile.end(limb))]
+    mass = mass_weights(profile)[chain]
+    feet = [k for k, j in enumerate(chain) if j in foot_joints(profile)]
+    share = np.vstack([end, end - mass @ on_way, on_way[feet]])
+    vectors = np.zeros((len(db.com), len(share), 3), np.float32)
+    vectors[rows] = _turned_sums(frames, share[:, :, None] * profile.skeleton.offsets[chain][None])
+    usable = np.zeros(len(db.com), bool)
+    usable[rows] = True
+    with _lock:
+        kept[key] = vectors, usable
+        while len(kept) > SKELETONS_KEPT:
+            kept.popitem(last=False)
+    return vectors, usable
+
+
+def _way(profile, chain: list[int], k: int) -> set[int]:
+    """Positions in ``chain`` of joint ``k`` and its ancestors within the chain."""
+    way, parents = set(), profile.skeleton.parents
+    j = chain[k]
+    while j in chain:
+        way.add(chain.index(j))
+        j = int(parents[j])
+    return way
+
+
+def _chain_frames(db, limb: str, roles: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """Every database frame whose skeleton's ``limb`` chain has ``roles``: its rows ``(n,)`` and each chain
+    joint's parent frame relative to the chain's parent joint, ``(n, K, 3, 3)`` float32 (the identity for
+    the chain's first joint). They depend on the database alone, so they are kept with it."""
+    key = (limb, roles)
+    kept = _cache(db, "frames")
+    with _lock:
+        if key in kept:
+            return kept[key]
+    parents = np.array([parent for _, parent in roles], np.int64)
+    rows, frames = [], []
+    for s, profile in enumerate(db.profiles):
+        if profile.chain_roles(limb) == roles:
+            r, quats = db.joint_rotations(s, profile.chain(limb))
+            rows.append(r)
+            frames.append(_parent_frames(quats, parents))
+    found = (np.concatenate(rows), np.concatenate(frames)) if rows else (np.zeros(0, np.int64),
+                                                                          np.zeros((0, len(roles), 3, 3), np.float32))
+    with _lock:
+        kept[key] = found
+    return found
+
+
+@njit(parallel=True, cache=True)
+def _parent_frames(quats, parents):
+    """``(n, K, 3, 3)`` float32: joint k's parent's rotation relative to the chain's parent joint
+    (identity for k = 0), from local rotations ``quats (n, K, 4)`` (scipy's x, y, z, w) and
+    chain-local ``parents``."""
+    n, K = quats.shape[0], quats.shape[1]
+    out = np.empty((n, K, 3, 3), np.float32)
+    for i in prange(n):
+        world = np.empty((K, 4))
+        for k in range(K):
+            x, y, z, w = (np.float64(quats[i, k, 0]), np.float64(quats[i, k, 1]), np.float64(quats[i, k, 2]),
+                          np.float64(quats[i, k, 3]))
+            p = parents[k]
+            if p >= 0:  # world[k] = world[p] * local
+                px, py, pz, pw = world[p, 0], world[p, 1], world[p, 2], world[p, 3]
+                x, y, z, w = (pw * x + px * w + py * z - pz * y, pw * y - px * z + py * w + pz * x,
+                              pw * z + px * y - py * x + pz * w, pw * w - px * x - py * y - pz * z)
+            world[k, 0], world[k, 1], world[k, 2], world[k, 3] = x, y, z, w
+            if p < 0:
+                for a in range(3):
+                    for b in range(3):
+                        out[i, k, a, b] = 1.0 if a == b else 0.0
+            else:
+                _matrix(world[p], out[i, k])
+    return out
+
+
+@njit(cache=True)
+def _matrix(q, out):
+    """Rotation matrix of unit quaternion ``q`` (x, y, z, w) into ``out (3, 3)``."""
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    out[0, 0], out[0, 1], out[0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+    out[1, 0], out[1, 1], out[1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+    out[2, 0], out[2, 1], out[2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+
+
+@njit(parallel=True, cache=True)
+def _turned_sums(frames, share):
+    """``out[n, q] = sum_a frames[n, a] @ share[q, a]``: ``(n, Q, 3)`` float32."""
+    n, K, Q = frames.shape[0], frames.shape[1], share.shape[0]
+    out = np.empty((n, Q, 3), np.float32)
+    for i in prange(n):
+        for q in range(Q):
+            for d in range(3):
+                total = 0.0
+                for a in range(K):
+                    total += (frames[i, a, d, 0] * share[q, a, 0] + frames[i, a, d, 1] * share[q, a, 1]
+                              + frames[i, a, d, 2] * share[q, a, 2])
+                out[i, q, d] = total
+    return out
+
+
+def _left_out(db, windows: np.ndarray, limb: str, g: int) -> LeftOut:
+    missing = db.n_windows - len(windows)
+    if not missing:
+        return LeftOut(0, "")
+    out = np.setdiff1d(np.arange(db.n_windows), windows)
+    skeletons = sorted({db.clips[int(c)].source for c in np.unique(db.window_clip[out])})
+    sample = ", ".join(skeletons[:3]) + (f" and {len(skeletons) - 3} more" if len(skeletons) > 3 else "")
+    body = db.clips[int(db.window_clip[g])].source
+    return LeftOut(missing, f"{missing} windows have a {limb} chain whose joints or roles differ from the "
+                            f"body's ({body}), so they cannot be grafted onto it: clips from {sample}")
+
+
+def _placement_key(placement) -> tuple:
+    return (tuple(float(v) for v in placement["translation"]), float(placement["yaw"]))
+
+
+def _cache(db, name: str) -> OrderedDict:
+    with _lock:
+        return _kept.setdefault(db, {}).setdefault(name, OrderedDict())
