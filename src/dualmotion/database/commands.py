@@ -1,4 +1,4 @@
-"""``dualmotion db build`` and ``dualmotion db info``."""
+"""``dualmotion db build``, ``dualmotion db info`` and ``dualmotion db clips``."""
 
 from __future__ import annotations
 
@@ -43,6 +43,17 @@ def register(subparsers) -> None:
     info.add_argument("--json", action="store_true", help="print JSON instead of a table")
     info.set_defaults(run=run_info)
 
+    clips = commands.add_parser("clips", help="list a database's clips: description, frames, seconds, windows",
+                                description="List the clips of a motion database (default: the embedded CMU "
+                                            "database) with their description, length and window ids, "
+                                            "to find the motions a query can return.",
+                                epilog="example: dualmotion db clips --grep walk")
+    clips.add_argument("--db", type=Path, metavar="FILE", help="database file (default: the embedded one)")
+    clips.add_argument("--grep", metavar="TEXT", help="only clips whose id or description contains TEXT "
+                                                      "(case-insensitive)")
+    clips.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    clips.set_defaults(run=run_clips)
+
 
 def run_build(args: argparse.Namespace) -> None:
     began = time.perf_counter()
@@ -77,6 +88,41 @@ def run_info(args: argparse.Namespace) -> None:
               f"({', '.join(clips[:3])}{', ...' if len(clips) > 3 else ''})")
 
 
+def run_clips(args: argparse.Namespace) -> None:
+    db = open_database(args.db)
+    rows = clip_rows(db, args.grep)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return
+    if not rows:
+        print(f"no clip of {db.path} matches {args.grep!r} ({len(db.clips)} clips; try a shorter TEXT)")
+        return
+    width = max(len("clip"), *(len(r["id"]) for r in rows))
+    print(f"{'clip':<{width}}  {'frames':>6}  {'seconds':>7}  {'windows':<22}  description")
+    for r in rows:
+        ids = r["window_ids"]
+        windows = f"{len(ids)}: {ids[0]}" + (f" … @{ids[-1].rpartition('@')[2]}" if len(ids) > 1 else "")
+        print(f"{r['id']:<{width}}  {r['frames']:>6}  {r['seconds']:>7.1f}  {windows:<22}  {r['description']}")
+    print(f"{len(rows)} of {len(db.clips)} clips; window ids are clip@start, every {db.stride} frames")
+
+
+def clip_rows(db: Database, grep: str | None = None) -> list[dict]:
+    """What ``db clips --json`` prints: each clip whose id or description contains ``grep``
+    (any case), with its description, frames, seconds and window ids.
+
+    >>> [r["id"] for r in clip_rows(Database.open_default(), "veer left")]  # doctest: +SKIP
+    ['16_11', '16_12']
+    """
+    needle = (grep or "").casefold()
+    windows = [[] for _ in db.clips]
+    for w, c in enumerate(db.window_clip):
+        windows[c].append(db.window_ids[w])
+    return [{"id": clip.id, "description": clip.description, "source": clip.source, "frames": clip.frames,
+             "seconds": round(clip.frames / db.fps, 3), "window_ids": windows[c]}
+            for c, clip in enumerate(db.clips)
+            if needle in clip.id.casefold() or needle in clip.description.casefold()]
+
+
 def describe(db: Database) -> dict:
     """What ``db info --json`` prints."""
     return {
@@ -86,6 +132,7 @@ def describe(db: Database) -> dict:
         "skeletons": [{"joints": len(s), "root": s.names[p.root],
                        "clips": [c.id for c in db.clips if c.skeleton == k]}
                       for k, (s, p) in enumerate(zip(db.skeletons, db.profiles))],
+        "clip_list": [{"id": r["id"], "frames": r["frames"], "windows": len(r["window_ids"])} for r in clip_rows(db)],
     }
 
 

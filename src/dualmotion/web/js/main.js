@@ -10,6 +10,7 @@
 // changes (0 once every edit is acknowledged). Nothing else reads it.
 
 import * as api from './api.js';
+import { candidateText } from './candidate_label.js';
 import { bindControls, renderControls } from './control_panel.js';
 import { DesignStore, emptyState, rememberDesign, requestedDesign } from './design.js';
 import { applyGlobalCamera, defaultGlobalCamera, isGlobalCamera, orbitGlobal, panGlobal, zoomGlobal } from './global_camera.js';
@@ -499,6 +500,9 @@ function refreshUi() {
   const hint = $('hint');
   hint.textContent = hintText();
   hint.hidden = !hint.textContent;
+  const caption = $('candidate');
+  caption.textContent = session ? '' : candidateText(shadows.matches, ui.hovered, record(c)?.window);
+  caption.hidden = !caption.textContent;
   const where = c.kind === 'global' ? 'Global stage' : c.kind === 'local' ? `Local stage · ${LIMB_NAMES[c.limb]}` : `One-stage · ${LIMB_NAMES[c.limb]}`;
   const saved = !design.id ? 'not saved yet' : ui.saving ? 'saving…' : 'saved';
   $('status').textContent = `${design.design?.name ?? 'New design'} · ${saved} · ${where}`;
