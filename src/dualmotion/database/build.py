@@ -6,7 +6,9 @@ put the floor at y = 0 (:mod:`~dualmotion.database.floor`), and precompute
 per frame what retrieval reads: the world centre of mass, the heading, and
 the head and hands relative to the centre of mass in the body frame. Clips
 shorter than one window are left out. Windows start every ``stride``
-frames while a whole window fits.
+frames while a whole window fits. A file that cannot be read (an AMC
+without its ASF, a binary file named ``.bvh``) is left out and reported,
+so one bad file in a folder does not cost the rest; ``strict`` stops at it.
 
 Motion is kept exact enough to rebuild every pose within a millimetre
 (a fraction of one in practice): int16 local rotations of every joint
@@ -33,7 +35,7 @@ from dualmotion.database.floor import floor_height
 from dualmotion.database.sources import clip_ids, find_descriptions, motion_files, read_descriptions
 from dualmotion.database.storage import write_dmdb
 from dualmotion.database.tpose import drop_leading_tpose
-from dualmotion.errors import DatabaseError, ProfileError
+from dualmotion.errors import DatabaseError, MotionFileError, ProfileError
 from dualmotion.io import read_motion
 from dualmotion.motion.body_paths import body_paths
 from dualmotion.motion.profile import detect_profile
@@ -53,16 +55,21 @@ class BuildReport:
     skipped: list[str]  # clips shorter than one window
     tposes_dropped: list[str]  # clips whose leading T-pose frame was dropped
     descriptions: Path | None
+    unreadable: list[MotionFileError]  # files left out, each with why (its path, line, message)
 
 
 def build_database(sources: list[str | Path], output: str | Path, fps: float = 30.0, window_length: int = 100,
                    stride: int = 10, descriptions: str | Path | None = None,
-                   mapping: dict[str, str] | None = None, progress: bool = False) -> BuildReport:
+                   mapping: dict[str, str] | None = None, progress: bool = False,
+                   strict: bool = False) -> BuildReport:
     """Build the database of every motion file in ``sources`` into ``output``.
 
     ``descriptions`` is a clip descriptions TSV (default: found beside the
     sources, see :mod:`~dualmotion.database.sources`); ``mapping`` gives
     profile roles for every skeleton (see :mod:`~dualmotion.motion.profile`).
+    Files that cannot be read are left out (``report.unreadable``) unless
+    ``strict``, which raises the first one's :class:`MotionFileError`; a
+    build with no readable file raises :class:`DatabaseError` listing them.
 
     >>> report = build_database(["../shared/mocap/cmu-asfamc"], "cmu.dmdb")  # doctest: +SKIP
     >>> report.database.n_windows                                           # doctest: +SKIP
@@ -74,12 +81,19 @@ def build_database(sources: list[str | Path], output: str | Path, fps: float = 3
     descriptions = Path(descriptions) if descriptions is not None else find_descriptions(sources)
     described = read_descriptions(descriptions) if descriptions is not None else {}
     skeletons: dict[str, int] = {}  # header form as JSON text -> index
-    clips, columns, skipped, tposes = [], {name: [] for name in COLUMNS}, [], []
+    clips, columns, skipped, tposes, unreadable = [], {name: [] for name in COLUMNS}, [], [], []
     with _progress(progress) as bar:
         task = bar.add_task("building", total=len(files))
         for path, clip_id in zip(files, clip_ids(files)):
             bar.update(task, description=clip_id)
-            captured = read_motion(path)
+            try:
+                captured = read_motion(path)
+            except MotionFileError as error:
+                if strict:
+                    raise
+                unreadable.append(error)
+                bar.advance(task)
+                continue
             trimmed = drop_leading_tpose(captured)
             motion = resample(trimmed, fps)
             if trimmed is not captured:
@@ -96,8 +110,12 @@ def build_database(sources: list[str | Path], output: str | Path, fps: float = 3
                               "source_fps": captured.fps, "source_frames": captured.n_frames,
                               "tpose_dropped": trimmed is not captured})
             bar.advance(task)
+    if len(unreadable) == len(files):
+        raise DatabaseError(f"could not read any of the {len(files)} motion files, nothing to build:\n"
+                            + "\n".join(f"  {error}" for error in unreadable))
     if not clips:
-        raise DatabaseError(f"no clip is at least {window_length} frames long at {fps:g} fps: nothing to build")
+        raise DatabaseError(f"no clip is at least {window_length} frames long at {fps:g} fps: nothing to build"
+                            + (f" ({len(unreadable)} other files could not be read)" if unreadable else ""))
     for key, name in (("frame_offset", "com"), ("rotation_offset", "rotations"),
                       ("translation_offset", "translations")):
         rows = np.cumsum([0] + [len(part) for part in columns[name]]).tolist()
@@ -116,7 +134,7 @@ def build_database(sources: list[str | Path], output: str | Path, fps: float = 3
         "clips": clips,
     }
     write_dmdb(output, header, arrays)
-    return BuildReport(Database.open(output), skipped, tposes, descriptions)
+    return BuildReport(Database.open(output), skipped, tposes, descriptions, unreadable)
 
 
 def _clip_data(motion, path: Path, mapping: dict[str, str] | None) -> tuple[dict, dict, float, list[int]]:

@@ -35,6 +35,8 @@ def register(subparsers) -> None:
     build.add_argument("--mapping", type=Path, metavar="JSON",
                        help="skeleton roles for rigs DualMotion does not recognise: a JSON object "
                             'from role to joint name, e.g. {"root": "pelvis", "head": "head", ...}')
+    build.add_argument("--strict", action="store_true",
+                       help="stop at the first file that cannot be read (default: leave it out, list it at the end)")
     build.set_defaults(run=run_build)
 
     info = commands.add_parser("info", help="describe a database: clips, frames, windows, skeletons, size",
@@ -59,7 +61,7 @@ def run_build(args: argparse.Namespace) -> None:
     began = time.perf_counter()
     mapping = read_mapping(args.mapping) if args.mapping else None
     report = build_database(args.sources, args.output, args.fps, args.window, args.stride,
-                            args.descriptions, mapping, progress=True)
+                            args.descriptions, mapping, progress=True, strict=args.strict)
     db = report.database
     print(f"wrote {args.output}: {len(db.clips)} clips, {db.com.shape[0]:,} frames, {db.n_windows:,} windows, "
           f"{_megabytes(args.output)} in {time.perf_counter() - began:.1f} s")
@@ -69,6 +71,10 @@ def run_build(args: argparse.Namespace) -> None:
     if report.tposes_dropped:
         print(f"dropped the leading T-pose frame of {', '.join(report.tposes_dropped)}")
     print(f"descriptions: {report.descriptions or 'none found'}")
+    if report.unreadable:
+        print(f"left out {len(report.unreadable)} files that could not be read (--strict stops at the first):")
+        for error in report.unreadable:
+            print(f"  {error}")
 
 
 def run_info(args: argparse.Namespace) -> None:

@@ -55,7 +55,8 @@ def rebuild() -> dict:
                "--window", str(WINDOW), "--stride", str(STRIDE), "--descriptions", DESCRIPTIONS]
     # Sources are stored as given, so build from the repository root for a reproducible file.
     os.chdir(REPOSITORY)
-    report = build_database(SOURCES, output, FPS, WINDOW, STRIDE, DESCRIPTIONS, progress=True)
+    # strict: a shared file that cannot be read must fail the rebuild, not vanish from the shipped database.
+    report = build_database(SOURCES, output, FPS, WINDOW, STRIDE, DESCRIPTIONS, progress=True, strict=True)
     db = report.database
     record = {
         "command": shlex.join(command),
