@@ -109,6 +109,6 @@ def _reference(db: Database, name: str, recipe: Recipe, body: int, donor: int) -
     motion = compose(db, design)
     profile = db.profile_of(body)
     paths = body_paths(motion, profile)
-    limb_world = paths.positions[:, profile.joint(recipe.limb)]
+    limb_world = paths.positions[:, profile.end(recipe.limb)]
     limb_body = paths.limbs[:, LIMBS.index(recipe.limb)]
     return Reference(name, recipe, design, motion, paths.com, limb_world, limb_body)

@@ -11,10 +11,11 @@ page applies by itself):
   difference measures the limb stage alone.
 - **two-stage**: a local stroke over the limb's path relative to the body,
   under the user's local camera that follows the centre of mass, retrieves
-  the limb (``query_local``).
+  the limb (``query_local`` on the chosen body: each window as it moves
+  once grafted onto it).
 - **one-stage**: the limb's stroke is drawn in the global view over the
   limb's path in the world, on the moving character, and matched there
-  (``query_one_stage_limb``, with the chosen body's placement).
+  (``query_one_stage_limb`` on the chosen, placed body).
 
 Each design is composed and compared with the reference by the three
 metrics of :mod:`~dualmotion.evaluate.metrics`; each query also records
@@ -86,10 +87,13 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
     bodies = query_global(db, _stroke(view, ground, rng, noise), view, space="screen", k=K)
     body = bodies[0]
 
+    # Both interfaces judge limb windows as they will move on the chosen body.
+    chosen = Design(body.window, body.placement)
     local_view = user_local_camera(reference.limb, reference.limb_body, rng)
-    local = query_local(db, reference.limb, _stroke(local_view, reference.limb_body, rng, noise), local_view, k=K)
+    local = query_local(db, reference.limb, _stroke(local_view, reference.limb_body, rng, noise), local_view, k=K,
+                        design=chosen)
     one_stage = query_one_stage_limb(db, reference.limb, _stroke(view, reference.limb_world, rng, noise), view,
-                                     body.placement, k=K)
+                                     k=K, design=chosen)
     trials = []
     for interface, limbs in zip(INTERFACES, (local, one_stage)):
         design = Design(body.window, body.placement, {reference.limb: limbs[0].window})

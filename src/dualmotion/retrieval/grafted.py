@@ -46,7 +46,7 @@ from dualmotion.database.floor import foot_joints
 from dualmotion.motion.body_frame import heading, yaw_rotation
 from dualmotion.motion.kinematics import forward_kinematics
 from dualmotion.motion.mass import mass_weights
-from dualmotion.retrieval.index import Candidates, in_leaves, limb_candidates
+from dualmotion.retrieval.index import Candidates, in_leaves, kd_order
 
 # Designs (per database, limb and frame) whose candidates are kept: undo, redo and
 # switching limbs go back to recent ones.
@@ -112,33 +112,33 @@ def _build(db, design: Design, limb: str, frame: str) -> Grafted:
     positions, world = forward_kinematics(profile.skeleton.parents, motion.translations, motion.rotations)
     P = positions[:, parent]
     R = Rotation.from_quat(world[:, parent]).as_matrix()
-    vectors, usable = _chain_vectors(db, g, limb)
-    # Leaves in the order of the body-free index: a grafted path differs from its own-torso
-    # path mostly by the body's motion, which every window shares.
-    rows = db.window_rows()
-    order = limb_candidates(db, limb).original
-    order = order[usable[rows[order]].all(axis=1)]
-    first = rows[order, 0]
+    vectors, skeletons = _chain_vectors(db, g, limb)
+    clip_skeleton = np.array([clip.skeleton for clip in db.clips])
+    windows = np.flatnonzero(np.isin(clip_skeleton[db.window_clip], skeletons))
+    first = np.array([clip.frame_offset for clip in db.clips], np.int64)[db.window_clip[windows]] \
+        + db.window_start[windows]
     L = len(P)
-    no_feet = (np.zeros(L), 0, P, R, np.zeros(L), np.zeros(L))
+    lift, feet, rest_low, body_low = np.zeros(L), 0, np.zeros(L), np.zeros(L)
     if frame == "body":
         weights = mass_weights(profile)
         outside = np.ones(len(weights), bool)
         outside[chain] = False
         rest = np.einsum("fjd,j->fd", positions[:, outside], weights[outside])
         unturn = yaw_rotation(-heading(world, profile)).as_matrix()
-        A = np.einsum("fij,fj->fi", unturn, (1 - weights[chain].sum()) * P - rest)
-        points, features = _paths(first, A, unturn @ R, vectors, BODY, *no_feet)
-    elif limb in FEET:
-        others = [j for j in foot_joints(profile) if j not in chain]
-        points, features = _paths(first, P, R, vectors, END, np.zeros(L), vectors.shape[1] - FEET_FROM, P, R,
-                                  positions[:, others, 1].min(axis=1), lowest_foot(body, profile))
+        A, B, which = np.einsum("fij,fj->fi", unturn, (1 - weights[chain].sum()) * P - rest), unturn @ R, BODY
     else:
-        lift = np.zeros(L)
-        if FEET & design.limbs.keys():
+        A, B, which = P, R, END
+        if limb in FEET:  # the candidate's own foot decides the lift
+            feet = vectors.shape[1] - FEET_FROM
+            others = [j for j in foot_joints(profile) if j not in chain]
+            rest_low, body_low = positions[:, others, 1].min(axis=1), lowest_foot(body, profile)
+        elif FEET & design.limbs.keys():
             lift = floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile))
-        points, features = _paths(first, P, R, vectors, END, lift, *no_feet[1:])
-    return Grafted(in_leaves(points, features, order, db.n_windows), _left_out(db, order, limb, g))
+    # Leaves of paths that start and end alike, as in every index (the ends' keys leave the lift out).
+    ends = [A[t] + vectors[first + t, which].astype(float) @ B[t].T for t in (0, L - 1)]
+    order = kd_order(np.hstack(ends))
+    points, features = _paths(first[order], A, B, vectors, which, lift, feet, P, R, rest_low, body_low)
+    return Grafted(in_leaves(points, features, windows[order], db.n_windows), _left_out(db, windows, limb, g))
 
 
 # What _chain_vectors gives per database frame, in this order: the limb's end X_e, the body-frame
@@ -180,9 +180,9 @@ def _paths(first, A, B, vectors, which, lift, feet, P, R, rest_low, body_low):
 
 
 def _chain_vectors(db, g: int, limb: str) -> tuple[np.ndarray, np.ndarray]:
-    """``(vectors (N, 2 + f, 3) float32, usable (N,))``: per database frame, the limb's chain with the
-    bones of window ``g``'s skeleton (relative to the chain's parent joint, in its frame), and whether
-    the frame's skeleton can be grafted onto it at all."""
+    """``(vectors (N, 2 + f, 3) float32, skeletons)``: per database frame, the limb's chain with the
+    bones of window ``g``'s skeleton (relative to the chain's parent joint, in its frame; zero where
+    it cannot be grafted), and the skeletons whose chains can be."""
     profile = db.profile_of(g)
     key = (limb, db.clips[int(db.window_clip[g])].skeleton)
     kept = _cache(db, "skeletons")
@@ -190,8 +190,8 @@ def _chain_vectors(db, g: int, limb: str) -> tuple[np.ndarray, np.ndarray]:
         if key in kept:
             kept.move_to_end(key)
             return kept[key]
-    chain = profile.chain(limb)
-    rows, frames = _chain_frames(db, limb, profile.chain_roles(limb))
+    chain, roles = profile.chain(limb), profile.chain_roles(limb)
+    rows, frames = _chain_frames(db, limb, roles)
     # Joint k is the sum of the offsets on its way from the chain's start, each turned by its
     # parent's frame: X_k = sum over a on the way to k of frames[:, a] @ offset_a.
     on_way = np.array([[a in _way(profile, chain, k) for a in range(len(chain))] for k in range(len(chain))], float)
@@ -201,13 +201,12 @@ def _chain_vectors(db, g: int, limb: str) -> tuple[np.ndarray, np.ndarray]:
     share = np.vstack([end, end - mass @ on_way, on_way[feet]])
     vectors = np.zeros((len(db.com), len(share), 3), np.float32)
     vectors[rows] = _turned_sums(frames, share[:, :, None] * profile.skeleton.offsets[chain][None])
-    usable = np.zeros(len(db.com), bool)
-    usable[rows] = True
+    skeletons = np.array([s for s, other in enumerate(db.profiles) if other.chain_roles(limb) == roles])
     with _lock:
-        kept[key] = vectors, usable
+        kept[key] = vectors, skeletons
         while len(kept) > SKELETONS_KEPT:
             kept.popitem(last=False)
-    return vectors, usable
+    return vectors, skeletons
 
 
 def _way(profile, chain: list[int], k: int) -> set[int]:

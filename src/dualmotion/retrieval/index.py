@@ -109,7 +109,7 @@ def _projected(paths: np.ndarray) -> Candidates:
 
 
 def _leafed(points: np.ndarray, features: np.ndarray, keys: np.ndarray) -> Candidates:
-    order = _kd_order(keys)
+    order = kd_order(np.ascontiguousarray(keys, dtype=np.float64))
     return in_leaves(np.ascontiguousarray(points[order]), np.ascontiguousarray(features[order]), order, len(order))
 
 
@@ -128,23 +128,28 @@ def in_leaves(points: np.ndarray, features: np.ndarray, original: np.ndarray, n_
     return Candidates(points, features, leaf_features, leaf_start, original, row_of)
 
 
-def _kd_order(keys: np.ndarray) -> np.ndarray:
-    """Windows ordered so that each run of ``LEAF`` is a compact cell of a k-d split of ``keys``."""
+@njit(cache=True)
+def kd_order(keys: np.ndarray) -> np.ndarray:
+    """Windows ordered so that each run of ``LEAF`` is a compact cell of a k-d split of ``keys (W, D)``:
+    each cell is split at a multiple of ``LEAF`` (so that every leaf but the last is full) along
+    its widest axis, the lower half first."""
     order = np.arange(len(keys))
-    out = []
-    stack = [order]
+    stack = [(0, len(keys))]
     while stack:
-        part = stack.pop()
-        if len(part) <= LEAF:
-            out.append(part)
+        lo, hi = stack.pop()
+        if hi - lo <= LEAF:
             continue
-        spread = np.ptp(keys[part], axis=0)
-        axis = int(np.argmax(spread))
-        # Split on a multiple of LEAF so that every leaf but the last is full.
-        half = max(LEAF, (len(part) // 2) // LEAF * LEAF)
-        ranked = part[np.argsort(keys[part, axis], kind="stable")]
-        stack.extend([ranked[half:], ranked[:half]])
-    return np.concatenate(out)
+        part = order[lo:hi]
+        axis, widest = 0, -1.0
+        for a in range(keys.shape[1]):
+            values = keys[part, a]
+            if values.max() - values.min() > widest:
+                axis, widest = a, values.max() - values.min()
+        order[lo:hi] = part[np.argsort(keys[part, axis], kind="mergesort")]
+        half = max(LEAF, ((hi - lo) // 2) // LEAF * LEAF)
+        stack.append((lo + half, hi))
+        stack.append((lo, lo + half))
+    return order
 
 
 def _box(curves: np.ndarray) -> np.ndarray:
