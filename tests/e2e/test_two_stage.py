@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from driver import (DESKTOP, click_canvas, distance_to, lonely_point, mouse_stroke, open_app, path_stroke, project,
-                    state, wait_for, wait_idle, wave_stroke)
+from driver import (DESKTOP, canvas_origin, click_canvas, densify, distance_to, lonely_point, mouse_stroke, open_app,
+                    path_stroke, project, state, wait_for, wait_idle, wave_stroke)
 from dualmotion.io import parse_bvh
 from dualmotion.motion.profile import detect_profile
 
@@ -90,13 +90,29 @@ def test_the_left_hand_drawn_in_the_local_stage_is_grafted_onto_the_body(session
 
     saved = design(server, page)["state"]
     assert saved["limbs"]["left_hand"]["window"] == second and saved["stage"] == "local"
-    # The local camera the server got is in the body frame, as the page rendered it: the chosen
-    # window's body-frame hand path, projected with it, is the shadow the page drew.
+    # The local camera the server got is in the body frame, as the page rendered it; the shadow
+    # chosen is exactly the composite's hand path (relative to its own centre of mass and heading).
     local = saved["limbs"]["left_hand"]
     assert local["camera"]["view_projection"] == pytest.approx(s["camera"]["view_projection"])
-    hand = server.get(f"api/windows/{second}/motion").json()["limbs"]["left_hand"]
+    hand = server.get(f"api/designs/{state(page)['design']}/motion").json()["limbs"]["left_hand"]
     polyline = next(m["polyline"] for m in local["matches"] if m["window"] == second)
-    assert max(distance_to(polyline, p) for p in project(local["camera"], hand)) < 1.5
+    assert max(distance_to(polyline, p) for p in project(local["camera"], hand)) < 0.05
+    # On screen, the hand path the page draws lies on the chosen shadow, and still does once the
+    # local camera has orbited (the shadows are redrawn from their body-frame paths).
+    drawn = wait_for(page, "s.limbPath !== null && s.limbPath.length > 0")
+    assert max(distance_to(drawn["shadowPaths"][1], p) for p in drawn["limbPath"]) < 1.0
+    page.keyboard.press("s")
+    x0, y0 = canvas_origin(page)
+    page.mouse.move(x0 + 900, y0 + 150)
+    page.mouse.down()
+    page.mouse.move(x0 + 700, y0 + 260, steps=8)
+    page.mouse.up()
+    page.keyboard.press("d")
+    orbited = wait_idle(page)
+    assert not np.allclose(orbited["camera"]["view_projection"], s["camera"]["view_projection"], atol=1e-3)
+    assert orbited["shadows"] == 5 and all(orbited["shadowPaths"])
+    assert max(distance_to(orbited["shadowPaths"][1], p) for p in orbited["limbPath"]) < 1.0
+    assert max(distance_to(orbited["shadowPaths"][1], p) for p in project(orbited["camera"], hand)) < 1.0
     composite = parse_bvh(server.get(f"api/designs/{state(page)['design']}/export.bvh").text)
     donor = parse_bvh(server.post("api/export", {"global": {"window": second}, "limbs": {}}).text)
     body = parse_bvh(server.post("api/export", {"global": {"window": facts["body_window"]}, "limbs": {}}).text)
@@ -195,6 +211,26 @@ def test_undo_and_redo_walk_every_step_on_the_server(session, server):
     page.keyboard.press("Control+y")
     wait_for(page, f"s.chosen.limbs.left_hand === {json.dumps(facts['hand_window'])}")
     assert hand() == facts["hand_window"]
+
+
+def test_a_foot_drawn_in_the_local_stage_keeps_the_character_on_the_floor(session, server):
+    page, facts = session
+    page.keyboard.press("4")
+    s = wait_idle(page)
+    assert s["limb"] == "left_foot" and s["shadows"] == 0
+    assert page.get_by_test_id("limb-left_foot").get_attribute("aria-checked") == "true"
+    t = np.linspace(0, 1, 30)
+    kick = np.c_[0.1 + 0 * t, -0.85 + 0.5 * np.sin(np.pi * t), 0.6 * np.sin(np.pi * t)]  # a kick forward
+    mouse_stroke(page, densify(project(s["camera"], kick)))
+    s = wait_for(page, "s.chosen.limbs.left_foot !== undefined && s.shadows === 5")
+    assert s["chosen"]["limbs"]["left_hand"] == facts["hand_window"]  # the hand stays grafted
+    motion = server.get(f"api/designs/{state(page)['design']}/motion").json()
+    assert np.asarray(motion["positions"])[..., 1].min() > -0.01  # never into the floor
+    saved = design(server, page)["state"]["limbs"]["left_foot"]
+    polyline = saved["matches"][0]["polyline"]
+    assert max(distance_to(polyline, p) for p in project(saved["camera"], motion["limbs"]["left_foot"])) < 0.05
+    page.keyboard.press("2")
+    assert wait_idle(page)["limb"] == "left_hand"
 
 
 def test_a_restarted_server_still_has_the_design(session, server, browser):

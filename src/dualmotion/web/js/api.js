@@ -56,11 +56,11 @@ export const restPose = () => get('/api/rest-pose');
 export const queryGlobal = ({ points, camera, partial, signal }) =>
   post('/api/query/global', { points, camera, space: 'ground', k: 5, partial }, { signal });
 
-export const queryLocal = ({ limb, points, camera, partial, signal }) =>
-  post('/api/query/local', { limb, points, camera, k: 5, partial }, { signal });
+export const queryLocal = ({ limb, points, camera, design, partial, signal }) =>
+  post('/api/query/local', { limb, points, camera, design, k: 5, partial }, { signal });
 
-export const queryOneStageLimb = ({ limb, points, camera, placement, partial, signal }) =>
-  post('/api/query/one-stage-limb', { limb, points, camera, placement, k: 5, partial }, { signal });
+export const queryOneStageLimb = ({ limb, points, camera, design, partial, signal }) =>
+  post('/api/query/one-stage-limb', { limb, points, camera, design, k: 5, partial }, { signal });
 
 export const compose = (choice) => post('/api/compose', choice);
 

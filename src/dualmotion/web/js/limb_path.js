@@ -1,4 +1,4 @@
-// The current motion's path of the chosen limb (head or a hand), with a dot
+// The current motion's path of the chosen limb (head, a hand or a foot), with a dot
 // on the current frame. In the local stage it lives in the body frame (a
 // group moved with the centre of mass and heading every frame), as its
 // DisplayMotion.limbs values are; in the one-stage baseline it is the limb's
@@ -12,6 +12,7 @@
 import * as THREE from 'three';
 
 import { bodyFrame } from './local_camera.js';
+import { projectPoint } from './screen_path.js';
 
 const COLOR = 0xd9480f;
 
@@ -46,6 +47,12 @@ export class LimbPath {
 
   hide() {
     this.group.visible = false;
+  }
+
+  /** The path's pixels under a camera whose matrix takes the path's own frame (null when hidden). */
+  onScreen(camera) {
+    if (!this.group.visible) return null;
+    return this.points.map((p) => projectPoint(camera, p.toArray())).filter(Boolean);
   }
 
   update(frame) {

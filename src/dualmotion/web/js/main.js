@@ -31,7 +31,7 @@ import { Timeline } from './timeline.js';
 import { initToasts, toast, toastError } from './toast.js';
 import { bindToolbar, renderToolbar } from './toolbar.js';
 
-const LIMB_NAMES = { head: 'head', left_hand: 'left hand', right_hand: 'right hand' };
+const LIMB_NAMES = { head: 'head', left_hand: 'left hand', right_hand: 'right hand', left_foot: 'left foot', right_foot: 'right foot' };
 
 const $ = (id) => document.querySelector(`[data-testid="${id}"]`);
 const canvas = $('canvas');
@@ -84,6 +84,8 @@ function context() {
 
 const record = (c) => (c.kind === 'global' ? state.global : state.limbs[c.limb] ?? null);
 const onGround = (c) => c.kind === 'global';
+// Global shadows stay on the ground as the camera moves, local ones on their body-frame paths.
+const anchoring = (c) => ({ onGround: onGround(c), inBodyFrame: c.kind === 'local' });
 
 /** The camera the server gets for a context: what the main view renders with right now. */
 function contextCamera(c) {
@@ -97,8 +99,8 @@ function syncShadows() {
   ui.hovered = -1;
   preview = null;
   if (r) {
-    shadows.set(r.matches, r.camera, onGround(c));
-    stroke = anchorPath(r.stroke, r.camera, onGround(c));
+    shadows.set(r.matches, r.camera, anchoring(c));
+    stroke = anchorPath(r.stroke, r.camera, { onGround: onGround(c) });
   } else {
     shadows.clear();
     stroke = null;
@@ -160,7 +162,7 @@ function startStroke() {
   const camera = contextCamera(c);
   const send = (points, partial, signal) => track(query(c, points, camera, partial, signal));
   const live = new LiveQuery(send, {
-    partial: (result) => shadows.set(result.matches, camera, onGround(c)),
+    partial: (result) => shadows.set(result.matches, camera, anchoring(c)),
     error: toastError,
   });
   ui.hovered = -1;
@@ -170,10 +172,12 @@ function startStroke() {
   return { context: c, camera, points: [], live };
 }
 
+/** A limb's candidates are judged as they will move once grafted onto the current design. */
 function query(c, points, camera, partial, signal) {
   if (c.kind === 'global') return api.queryGlobal({ points, camera, partial, signal });
-  if (c.kind === 'local') return api.queryLocal({ limb: c.limb, points, camera, partial, signal });
-  return api.queryOneStageLimb({ limb: c.limb, points, camera, placement: state.global.placement, partial, signal });
+  const design = choiceOf(state);
+  if (c.kind === 'local') return api.queryLocal({ limb: c.limb, points, camera, design, partial, signal });
+  return api.queryOneStageLimb({ limb: c.limb, points, camera, design, partial, signal });
 }
 
 async function endStroke(points) {
@@ -544,7 +548,7 @@ window.dualmotion = Object.freeze({
       context: c.kind, design: design.id, revision: design.design?.revision ?? null,
       canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
       shadows: shadows.count, shadowWindows: shadows.matches.map((m) => m.window),
-      shadowPaths: shadows.screen, hovered: ui.hovered,
+      shadowPaths: shadows.screen, hovered: ui.hovered, limbPath: limbPath.onScreen(contextCamera(c)),
       previewing: preview && character?.motion === preview ? shadows.matches[ui.hovered]?.window ?? null : null,
       chosen: { global: state.global?.window ?? null, limbs: Object.fromEntries(Object.entries(state.limbs).map(([l, r]) => [l, r.window])) },
       placement: state.global?.placement ?? null,

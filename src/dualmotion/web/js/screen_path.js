@@ -1,18 +1,22 @@
 // A path in canvas pixels, remembered with the camera it was drawn or
 // projected under. A path on the ground (the global stroke and its shadows)
 // is lifted onto y = 0 through that camera, so it stays on the ground while
-// the camera orbits; any other path (a limb's, in a body-frame or one-stage
-// view) is only shown while the camera is the one it was made with.
+// the camera orbits; a path given with its 3-D points (a local shadow: the
+// limb's path in the body frame, which the local camera's matrix takes) is
+// projected through the camera of the moment; any other path (a stroke in a
+// body-frame or one-stage view) is only shown while the camera is the one it
+// was made with.
 //
-//   const path = anchorPath(points, cameraJson, true);
+//   const path = anchorPath(points, cameraJson, { onGround: true });
+//   const shadow = anchorPath(match.polyline, cameraJson, { space: match.path });
 //   const onScreen = pathOnScreen(path, currentCameraJson); // null: not drawable now
 
 import * as THREE from 'three';
 
 const EPSILON = 1e-6;
 
-/** Pixel of a world point under a camera (null behind the eye). */
-function projectPoint(camera, p) {
+/** Pixel of a point under a camera (null behind the eye). */
+export function projectPoint(camera, p) {
   const m = camera.view_projection;
   const x = m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12];
   const y = m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13];
@@ -40,19 +44,19 @@ function sameCamera(a, b) {
   return a.view_projection.every((v, i) => Math.abs(v - b.view_projection[i]) <= 1e-6 * scale);
 }
 
-export function anchorPath(points, camera, onGround) {
-  let ground = null;
+export function anchorPath(points, camera, { onGround = false, space = null } = {}) {
+  let lies = space ?? null; // the 3-D points the path stands for, if any
   if (onGround) {
     const inverse = new THREE.Matrix4().fromArray(camera.view_projection).invert();
-    ground = points.map((p) => groundPoint(camera, inverse, p)).filter(Boolean);
+    lies = points.map((p) => groundPoint(camera, inverse, p)).filter(Boolean);
   }
-  return { points, camera, ground };
+  return { points, camera, lies };
 }
 
 export function pathOnScreen(path, camera) {
   if (sameCamera(path.camera, camera)) return path.points;
-  if (!path.ground) return null;
-  return path.ground.map((p) => projectPoint(camera, p)).filter(Boolean);
+  if (!path.lies) return null;
+  return path.lies.map((p) => projectPoint(camera, p)).filter(Boolean);
 }
 
 /** Chaikin corner cutting: a smoother line through the same points, for display only. */

@@ -1,10 +1,11 @@
 // The top-5 candidates of a query as dashed "shadow" polylines (the paper's
 // shadow guidance), ranked: the best drawn strongest. They are drawn in
 // screen space from the polylines the server returns in the stroke's own
-// pixels, so they line up with the stroke by construction.
+// pixels, so they line up with the stroke by construction; under another
+// camera, from where they lie (the ground, or a limb's body-frame path).
 //
 //   const shadows = new Shadows();
-//   shadows.set(matches, cameraJson, true);   // true: paths lie on the ground
+//   shadows.set(matches, cameraJson, { onGround: true });  // or inBodyFrame: each match's 3-D path
 //   shadows.layout(currentCameraJson);
 //   const i = shadows.hit([x, y]);            // -1 when nothing is near
 //   shadows.draw(ctx, { chosen: 'clip@40', hovered: i });
@@ -28,14 +29,14 @@ export class Shadows {
     return this.matches.length;
   }
 
-  set(matches, camera, onGround) {
+  set(matches, camera, { onGround = false, inBodyFrame = false } = {}) {
     this.matches = matches;
-    this.paths = matches.map((m) => anchorPath(m.polyline, camera, onGround));
+    this.paths = matches.map((m) => anchorPath(m.polyline, camera, { onGround, space: inBodyFrame ? m.path : null }));
     this.screen = [];
   }
 
   clear() {
-    this.set([], null, false);
+    this.set([], null);
   }
 
   layout(camera) {

@@ -6,7 +6,7 @@
 //   renderToolbar(document, { tool: 'draw', stage: 'global', target: 'body', mode: 'two-stage',
 //                             canUndo: true, canRedo: false, canSave: true, canLocal: true });
 
-const LIMB_KEYS = { 1: 'head', 2: 'left_hand', 3: 'right_hand' };
+const LIMB_KEYS = { 1: 'head', 2: 'left_hand', 3: 'right_hand', 4: 'left_foot', 5: 'right_foot' };
 const TOOL_KEYS = { d: 'draw', s: 'select', p: 'pan', z: 'zoom' };
 
 export function bindToolbar(root, actions) {
