@@ -11,6 +11,7 @@ import pytest
 from dualmotion.cli import main
 from dualmotion.database.build import build_database
 from dualmotion.errors import DatabaseError
+from dualmotion.evaluate import references
 from dualmotion.evaluate.references import Recipe, build_references
 from dualmotion.evaluate.report import results_table, write_study
 from dualmotion.evaluate.simulated_user import NOISELESS, NoiseModel, draw_stroke
@@ -139,5 +140,17 @@ def test_study_command_needs_the_default_recipes_clips(db, tmp_path, capsys):
 def test_study_command_on_the_default_database(tmp_path, capsys):
     assert main(["study", "--users", "1", "-o", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert out.count("\n| R") == 6 and "| all |" in out
+    assert out.count("\n| R") == len(references.RECIPES) and "| all |" in out
     assert (tmp_path / "report.md").is_file() and (tmp_path / "mse.png").is_file()
+
+
+def test_a_user_takes_the_shadow_nearest_the_reference_they_watched():
+    from dualmotion.evaluate.simulated_user import pick_shadow
+    from dualmotion.retrieval import Match
+
+    line = np.c_[np.linspace(0, 300, 20), np.full(20, 200.0)]
+    shadows = [Match(f"c{i}@0", f"c{i}", "", 0, float(i), line + [0, offset], None)
+               for i, offset in enumerate((40.0, 5.0, -60.0))]
+    assert pick_shadow(shadows, line).window == "c1@0"  # the second shadow lies nearest
+    assert pick_shadow(shadows[:1] + shadows[2:], line).window == "c0@0"
+    assert pick_shadow(shadows, line + [0, 40.0]).window == "c0@0"  # the first, when it is already nearest

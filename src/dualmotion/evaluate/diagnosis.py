@@ -15,7 +15,7 @@ import numpy as np
 
 from dualmotion.database import Database
 from dualmotion.evaluate.references import Reference
-from dualmotion.evaluate.study import INTERFACES, Trial
+from dualmotion.evaluate.study import INTERFACES, NEAR, Trial
 
 
 def diagnose(db: Database, references: list[Reference], trials: list[Trial], overall: dict) -> str:
@@ -63,20 +63,33 @@ def _findings(db: Database, references: list[Reference], trials: list[Trial], ov
         f"window of the true limb's clip in {from_donor['one-stage']:.0%}.",
         f"- **Two-stage limb strokes find the true window first in {overall['two-stage_limb_top1']:.0%} of "
         f"designs (top 5: {overall['two-stage_limb_top5']:.0%}), a window of the true limb's clip in "
-        f"{from_donor['two-stage']:.0%}.** A near miss in time (a neighbouring window of the right clip) "
-        "matches the stroke almost as well, since Fréchet distance ignores timing, yet the frame-by-frame "
-        "metrics count its phase shift in full. And a grafted limb does not move relative to the "
-        "centre of mass as it did in its own clip: the chain is copied in local rotations, but it hangs from the "
-        "new body's torso, whose lean, twist and centre of mass differ. The mean distance between the limb's "
-        "path in the reference and its donor window's stored path is " + ", ".join(gaps) + ", so even a perfect "
-        "stroke of what the user sees points partly elsewhere; a window with a similar movement, not the donor "
-        "itself, is what the local stage can hope to find.",
+        f"{from_donor['two-stage']:.0%}.** Shadows are matched on the chosen body, so each is exactly what "
+        "choosing it gives; what keeps the true window out of the five, measured:",
+        f"  - *The strokes.* Matched on the reference's own body, the same limb strokes put the true window "
+        f"among the five in {overall['two-stage_limb_true_body_top5']:.0%} of designs; noise-free strokes do "
+        f"in 100% (the control below). A casual stroke's scale, offset, wobble and ends are against thousands "
+        "of limb paths, many of them alike.",
+        f"  - *Neighbours in time.* A window of the true clip within {NEAR} frames of the true one (sharing "
+        f"most of its frames) is among the five in {overall['two-stage_limb_near_top5']:.0%}: Fréchet distance "
+        "ignores timing, so such a window matches the stroke almost as well, yet the frame-by-frame metrics "
+        "count its phase shift in full.",
+        f"  - *The body.* The body the user picked is the reference's in {_own_body(references, trials):.0%} of "
+        "designs; on "
+        "another body a donor's limb hangs from another torso (the mean distance between the limb's path in "
+        "the reference and its donor window's path on its own torso is " + ", ".join(gaps) + "), so the "
+        "stroke of what the user saw points partly elsewhere.",
         f"- **The body is shared.** The global stroke found the true body window first in "
         f"{overall['global_top1']:.0%} of designs (top 5: {overall['global_top5']:.0%}); a wrong body adds the "
         "same error to both interfaces, which cancels in the paired test but dilutes the means, most in the "
         "position error, which includes where the character goes.",
         *own_body,
     ])
+
+
+def _own_body(references: list[Reference], trials: list[Trial]) -> float:
+    """The share of designs whose body is the reference's own window (both interfaces share it)."""
+    truth = {r.name: r.design.global_window for r in references}
+    return float(np.mean([t.body_window == truth[t.reference] for t in trials if t.interface == INTERFACES[0]]))
 
 
 def _clip(db: Database, window: str) -> tuple[str, str]:

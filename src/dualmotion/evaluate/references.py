@@ -42,7 +42,7 @@ class Recipe:
 
 
 # Different identities of joint movement: straight, turning and veering walks,
-# a walk turning into a run, and a hand or the head doing something else.
+# a walk turning into a run, and a hand, the head or a foot doing something else.
 RECIPES = (
     Recipe("walk + boxing left hand", "walk", "left_hand", "boxing"),
     Recipe("walk with a 90° left turn + waving right hand", "walk, 90-degree left turn", "right_hand",
@@ -51,6 +51,7 @@ RECIPES = (
     Recipe("walk veering right + drinking left hand", "walk, veer right", "left_hand", "drink soda"),
     Recipe("stealthy walk + laughing head", "walk stealthily", "head", "laugh"),
     Recipe("walk veering left + window-washing right hand", "walk, veer left", "right_hand", "wash windows"),
+    Recipe("walk + kicking right foot", "walk", "right_foot", "soccer - kick ball"),
 )
 
 

@@ -131,7 +131,10 @@ def _report(db: Database, references: list[Reference], trials: list[Trial], rows
         "",
         "## Simulated users",
         "",
-        "Each user accepts the best match of each query (what the page applies by itself).",
+        "After each query a user takes, of the five shadows, the one nearest (discrete Fréchet distance on "
+        "screen) to the reference's path as they watched it, in the view they drew in: the first, which the page "
+        "applies by itself, when it is already nearest. Recall counts the true window among the five, whichever "
+        "the user takes.",
         "",
         _prose(simulated_user.__doc__),
         "",

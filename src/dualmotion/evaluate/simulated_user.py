@@ -37,6 +37,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dualmotion.retrieval.frechet import frechet
+from dualmotion.sketch.stroke import N_SAMPLES, resample
+
 
 @dataclass(frozen=True)
 class NoiseModel:
@@ -98,3 +101,15 @@ def _along(path: np.ndarray, arc: np.ndarray, s: np.ndarray) -> np.ndarray:
     inside[before] = path[0] + np.outer(s[before], head)
     inside[after] = path[-1] + np.outer(s[after] - arc[-1], tail)
     return inside
+
+
+def pick_shadow(matches: list, path_px: np.ndarray):
+    """The shadow a user takes: of the matches shown, the one whose shadow lies nearest (discrete
+    Fréchet distance on screen) to the path they have in mind, ``path_px (n, 2)``, the reference
+    as they watched it; the first (the one the page applies) when it is already nearest.
+
+    >>> pick_shadow(matches, camera.project(reference.com * [1, 0, 1])[0]).window  # doctest: +SKIP
+    """
+    mind = resample(np.asarray(path_px, float), N_SAMPLES)
+    gaps = [frechet(mind, resample(m.polyline, N_SAMPLES)) if len(m.polyline) > 1 else np.inf for m in matches]
+    return matches[int(np.argmin(gaps))]

@@ -1,8 +1,10 @@
 """The simulated user study: two-stage (DualMotion) against the paper's one-stage baseline.
 
 Each simulated user (one per seed) designs every reference motion with
-both interfaces, accepting the best match of each query (the match the
-page applies by itself):
+both interfaces. After each query the user looks at the five shadows and
+takes the one that looks most like the reference in the view they drew in
+(:func:`~dualmotion.evaluate.simulated_user.pick_shadow`; the page applies
+the first, and the user taps another when it looks closer):
 
 - **both**: a global stroke over the reference's centre-of-mass path on the
   ground, drawn under the user's global camera, retrieves the body
@@ -37,13 +39,16 @@ from dualmotion.compose import Design, compose
 from dualmotion.database import Database
 from dualmotion.evaluate.metrics import motion_errors
 from dualmotion.evaluate.references import Reference
-from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke
+from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke, pick_shadow
 from dualmotion.evaluate.user_cameras import global_camera, user_local_camera
 from dualmotion.retrieval import Match, query_global, query_local, query_one_stage_limb
 from dualmotion.sketch import Camera
 
 INTERFACES = ("two-stage", "one-stage")
 K = 5
+# Frames (database rate) within which a window of the true limb's clip counts as near it: two strides
+# of the default database, windows that share four fifths of their frames with the true one.
+NEAR = 20
 
 
 @dataclass(frozen=True)
@@ -57,6 +62,8 @@ class Trial:
     limb_window: str
     body_rank: int  # 1-based rank of the true body window among the global matches, 0 if absent
     limb_rank: int  # the same for the limb window among the limb matches
+    limb_near_rank: int  # the same for a window of the true limb's clip within NEAR frames of it
+    limb_rank_true_body: int  # limb_rank had the same limb stroke been matched on the reference's own body
     euler_mse: float
     geodesic_deg: float
     position_m: float
@@ -85,21 +92,27 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
     view = global_camera(reference.com, reference.limb_world, rng)
     ground = reference.com * [1.0, 0.0, 1.0]
     bodies = query_global(db, _stroke(view, ground, rng, noise), view, space="screen", k=K)
-    body = bodies[0]
+    body = pick_shadow(bodies, view.project(ground)[0])
 
-    # Both interfaces judge limb windows as they will move on the chosen body.
+    # Both interfaces judge limb windows as they will move on the chosen body, and the user
+    # takes the shadow that looks most like the reference in the view they drew in.
     chosen = Design(body.window, body.placement)
     local_view = user_local_camera(reference.limb, reference.limb_body, rng)
-    local = query_local(db, reference.limb, _stroke(local_view, reference.limb_body, rng, noise), local_view, k=K,
-                        design=chosen)
-    one_stage = query_one_stage_limb(db, reference.limb, _stroke(view, reference.limb_world, rng, noise), view,
-                                     k=K, design=chosen)
+    strokes = (_stroke(local_view, reference.limb_body, rng, noise), _stroke(view, reference.limb_world, rng, noise))
+    queries = (lambda body: query_local(db, reference.limb, strokes[0], local_view, k=K, design=body),
+               lambda body: query_one_stage_limb(db, reference.limb, strokes[1], view, k=K, design=body))
+    minds = (local_view.project(reference.limb_body)[0], view.project(reference.limb_world)[0])
     trials = []
-    for interface, limbs in zip(INTERFACES, (local, one_stage)):
-        design = Design(body.window, body.placement, {reference.limb: limbs[0].window})
+    for interface, query, mind in zip(INTERFACES, queries, minds):
+        limbs = query(chosen)
+        limb = pick_shadow(limbs, mind)
+        # What the same stroke finds on the reference's own body: the part of a miss the body explains.
+        on_truth = query(Design(reference.design.global_window, reference.design.placement))
+        design = Design(body.window, body.placement, {reference.limb: limb.window})
         errors = motion_errors(compose(db, design), reference.motion)
-        trials.append(Trial(reference.name, user, interface, body.window, limbs[0].window,
+        trials.append(Trial(reference.name, user, interface, body.window, limb.window,
                             _rank(bodies, reference.design.global_window), _rank(limbs, reference.limb_window),
+                            _near_rank(limbs, reference.limb_window), _rank(on_truth, reference.limb_window),
                             errors.euler_mse, errors.geodesic_deg, errors.position_m))
     return trials
 
@@ -108,6 +121,13 @@ def _stroke(camera: Camera, path: np.ndarray, rng: np.random.Generator, noise: N
     """A user's stroke over ``path (L, 3)`` as ``camera`` shows it."""
     pixels, _ = camera.project(path)
     return draw_stroke(pixels, rng, noise)
+
+
+def _near_rank(matches: list[Match], window: str) -> int:
+    """1-based rank of the first match of ``window``'s clip starting within ``NEAR`` frames of it, 0 if none."""
+    clip, start = window.rsplit("@", 1)
+    near = [m.clip == clip and abs(m.start - int(start)) <= NEAR for m in matches]
+    return near.index(True) + 1 if True in near else 0
 
 
 def _rank(matches: list[Match], window: str) -> int:

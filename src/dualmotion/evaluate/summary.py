@@ -23,8 +23,10 @@ def summarise(trials: list[Trial], names: list[str]) -> list[dict]:
 
     A row holds ``reference``, ``users``, ``{metric}_{interface}_mean`` and
     ``_sd`` (sample SD), ``{metric}_t`` and ``_p``, and the recall of the true
-    windows: ``global_top1``/``_top5`` (the body; both interfaces share it) and
-    ``{interface}_limb_top1``/``_top5``.
+    windows: ``global_top1``/``_top5`` (the body; both interfaces share it),
+    ``{interface}_limb_top1``/``_top5``, and the same for a window near the
+    true limb's (``_limb_near_``) and for the limb stroke matched on the
+    reference's own body (``_limb_true_body_``).
     """
     return [_row(name, [t for t in trials if t.reference == name]) for name in names] + [_row("all", trials)]
 
@@ -39,7 +41,9 @@ def _row(name: str, trials: list[Trial]) -> dict:
             row[f"{metric}_{i}_sd"] = float(values[i].std(ddof=1)) if len(values[i]) > 1 else math.nan
         row[f"{metric}_t"], row[f"{metric}_p"] = _paired_test(values["one-stage"], values["two-stage"])
     ranks = {"global": [t.body_rank for t in by["two-stage"]],
-             **{f"{i}_limb": [t.limb_rank for t in by[i]] for i in INTERFACES}}
+             **{f"{i}_limb": [t.limb_rank for t in by[i]] for i in INTERFACES},
+             **{f"{i}_limb_near": [t.limb_near_rank for t in by[i]] for i in INTERFACES},
+             **{f"{i}_limb_true_body": [t.limb_rank_true_body for t in by[i]] for i in INTERFACES}}
     for stage, found in ranks.items():
         found = np.array(found)
         row[f"{stage}_top1"] = float(np.mean(found == 1))

@@ -13,7 +13,8 @@ body's path on the ground and the limb above it:
 
 Local stage (body frame, the camera following the centre of mass): a
 three-quarter front view of the chosen limb's side (azimuth ±40°, the head
-straight on), give or take ``N(0, 15°)``; elevation uniform in 0° to 25°;
+straight on, a foot more from the side, ±60°, where a step or a kick shows
+its reach), give or take ``N(0, 15°)``; elevation uniform in 0° to 25°;
 radius such that the limb's farthest point from the centre of mass sits
 27% to 40% of the view's height from its centre (as a user zooms in on a
 small movement), within 1.5 m to 4 m. Canvas 1280 × 800 pixels, 50° field
@@ -32,7 +33,8 @@ from dualmotion.sketch import Camera, Orbit, local_camera
 
 WIDTH, HEIGHT, FOV_DEG = 1280, 800, 50.0
 MIN_EXTENT = 1.5  # metres
-LIMB_AZIMUTH = {"left_hand": math.radians(40.0), "right_hand": math.radians(-40.0), "head": 0.0}
+LIMB_AZIMUTH = {"left_hand": math.radians(40.0), "right_hand": math.radians(-40.0), "head": 0.0,
+                "left_foot": math.radians(60.0), "right_foot": math.radians(-60.0)}
 
 
 def global_camera(com: np.ndarray, limb: np.ndarray, rng: np.random.Generator) -> Camera:
