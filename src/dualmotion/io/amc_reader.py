@@ -6,10 +6,17 @@ rotation M (its rotation dofs applied in the listed order) acts in the
 bone's axis frame C, so its parent-relative rotation is ``C · M · C⁻¹``:
 the rest pose is all identities and the result is an ordinary
 :class:`~dualmotion.motion.motion.Motion`.
+
+A regular file (every frame in the first one's bone order) is read a
+chunk of text at a time straight into the motion's arrays, so it takes
+little more memory than the motion it holds; the text is never split into
+one list of numbers.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from itertools import chain, islice
 from pathlib import Path
 
 import numpy as np
@@ -17,8 +24,9 @@ from scipy.spatial.transform import Rotation
 
 from dualmotion.errors import MotionFileError
 from dualmotion.io.asf_reader import AsfSkeleton
-from dualmotion.io.quaternions import axis_angle_quats, quat_multiply
-from dualmotion.io.textfile import check_value_budget, clip_name, read_text
+from dualmotion.io.quaternions import at_rest, axis_angle_quats, quat_multiply
+from dualmotion.io.textfile import (CHUNK_VALUES, check_value_budget, clip_name, line_chunks, numbered_lines,
+                                    read_text)
 from dualmotion.motion.motion import Motion
 
 
@@ -33,23 +41,24 @@ def read_amc(path: str | Path, asf: AsfSkeleton, fps: float = 120.0) -> Motion:
     """
     if not fps > 0:
         raise MotionFileError(path, None, f"frame rate must be positive, got {fps}")
-    lines = read_text(path).split("\n")
-    start, degrees = _header(lines, asf.degrees)
-    values = _regular_frames(lines, start, asf, path)
-    if values is None:
-        values = _frames_line_by_line(lines, start, asf, path)
-    translations, rotations = _pose(asf, values, degrees)
-    return Motion(asf.skeleton, float(fps), translations, rotations, clip_name(path))
+    text = read_text(path)
+    start, first, degrees = _header(text, asf.degrees)
+    posed = _regular_frames(text, start, first, asf, degrees, path)
+    if posed is None:
+        values = _frames_line_by_line(text, start, first, asf, path)
+        posed = at_rest(asf.skeleton, len(values))
+        _pose(asf, values, degrees, *posed)
+    return Motion(asf.skeleton, float(fps), *posed, clip_name(path))
 
 
-def _header(lines: list[str], degrees: bool) -> tuple[int, bool]:
-    """Index of the first frame line, and whether angles are degrees (``:DEGREES``/``:RADIANS``)."""
-    n = 0
-    while n < len(lines) and (not lines[n].strip() or lines[n].lstrip()[0] in "#:"):
-        word = lines[n].strip().upper()
+def _header(text: str, degrees: bool) -> tuple[int, int, bool]:
+    """Where the first frame line starts, its number, and whether angles are degrees (``:DEGREES``/``:RADIANS``)."""
+    for number, end, line in numbered_lines(text):
+        if line.strip() and line.lstrip()[0] not in "#:":
+            return end - len(line) - 1, number, degrees
+        word = line.strip().upper()
         degrees = True if word == ":DEGREES" else False if word == ":RADIANS" else degrees
-        n += 1
-    return n, degrees
+    return len(text) + 1, number + 1, degrees
 
 
 def _columns(asf: AsfSkeleton) -> list[slice]:
@@ -58,49 +67,89 @@ def _columns(asf: AsfSkeleton) -> list[slice]:
     return [slice(int(e) - len(d), int(e)) for e, d in zip(ends, asf.dofs)]
 
 
-def _regular_frames(lines: list[str], start: int, asf: AsfSkeleton, path) -> np.ndarray | None:
-    """All frames at numpy speed when every frame repeats the first one's layout, else None.
+def _regular_frames(text: str, start: int, first: int, asf: AsfSkeleton, degrees: bool,
+                    path) -> tuple[np.ndarray, np.ndarray] | None:
+    """Every frame posed at numpy speed when every frame repeats the first one's layout, else None.
 
     The layout (bone order) is learnt from the first frame and checked on
     every frame: frame numbers counting up, the same bone name at the same
     place, finite numbers elsewhere. Anything else falls back to the
     line-by-line reader, which accepts any bone order and names the bad line.
     """
-    tokens = " ".join(lines[start:]).split()
     dofs = dict(zip(asf.skeleton.names, asf.dofs))
-    names: list[str] = []
-    at = 1  # token 0 is the first frame number; then each bone's name and values
-    while at < len(tokens) and not _is_count(tokens[at]):
-        name = tokens[at]
-        if name not in dofs or name in names:
-            return None
-        names.append(name)
-        at += 1 + len(dofs[name])
-    width = at
-    if not names or len(tokens) % width or {n for n, d in dofs.items() if d} - set(names):
+    names = _first_frame_bones(text, start, dofs)
+    width = 1 + sum(1 + len(dofs[name]) for name in names)
+    if not names or {n for n, d in dofs.items() if d} - set(names):
         return None
-    frames = len(tokens) // width
-    check_value_budget(path, start + 1, frames, width)
+    total = sum(len(piece.split()) for piece in line_chunks(text, start))
+    if total % width:
+        return None
+    check_value_budget(path, first, total // width, width)
+    translations, rotations = at_rest(asf.skeleton, total // width)
+    done, number = 0, None
+    for tokens in _frame_tokens(text, start, width):
+        chunk = _frame_values(tokens, width, names, asf)
+        if chunk is None:
+            return None
+        values, numbers = chunk
+        number = numbers[0] if number is None else number
+        count = len(values)
+        if not np.array_equal(numbers, number + np.arange(done, done + count)):
+            return None
+        _pose(asf, values, degrees, translations[done:done + count], rotations[done:done + count])
+        done += count
+    return translations, rotations
+
+
+def _first_frame_bones(text: str, start: int, dofs: dict[str, tuple[str, ...]]) -> list[str]:
+    """The bone names of the first frame, in order; none if a name is unknown (not in ``dofs``) or repeated."""
+    tokens = chain.from_iterable(piece.split() for piece in line_chunks(text, start))
+    names: list[str] = []
+    next(tokens, None)  # the frame number; then each bone's name and values
+    while (name := next(tokens, None)) is not None and not _is_count(name):
+        if name not in dofs or name in names:
+            return []
+        names.append(name)
+        next(islice(tokens, len(dofs[name]), len(dofs[name])), None)  # skip its values
+    return names
+
+
+def _frame_tokens(text: str, start: int, width: int) -> Iterator[list[str]]:
+    """The tokens of ``text[start:]`` in lists of whole frames (``width`` tokens each), CHUNK_VALUES or more a list."""
+    tokens: list[str] = []
+    for piece in line_chunks(text, start):
+        tokens += piece.split()
+        cut = len(tokens) - len(tokens) % width
+        if len(tokens) >= CHUNK_VALUES and cut:
+            yield tokens[:cut]
+            tokens = tokens[cut:]
+    if tokens:
+        yield tokens
+
+
+def _frame_values(tokens: list[str], width: int, names: list[str],
+                  asf: AsfSkeleton) -> tuple[np.ndarray, np.ndarray] | None:
+    """The dof values ``(n, columns)`` and frame numbers of whole frames' tokens, or None if they break the layout."""
     columns = _columns(asf)
-    values = np.zeros((frames, columns[-1].stop))
+    values = np.zeros((len(tokens) // width, columns[-1].stop))
     try:
         numbers = np.array(tokens[0::width], dtype=float)
         at = 1
         for name in names:
             if set(tokens[at::width]) != {name}:
                 return None
-            j = asf.skeleton.index(name)
-            for k in range(len(dofs[name])):
-                values[:, columns[j].start + k] = np.array(tokens[at + 1 + k::width], dtype=float)
-            at += 1 + len(dofs[name])
+            column = columns[asf.skeleton.index(name)]
+            for k in range(column.stop - column.start):
+                values[:, column.start + k] = np.array(tokens[at + 1 + k::width], dtype=float)
+            at += 1 + column.stop - column.start
     except ValueError:
         return None
-    if not np.array_equal(numbers, numbers[0] + np.arange(frames)) or not np.isfinite(values).all():
+    if not np.isfinite(values).all():
         return None
-    return values
+    return values, numbers
 
 
-def _frames_line_by_line(lines: list[str], start: int, asf: AsfSkeleton, path) -> np.ndarray:
+def _frames_line_by_line(text: str, start: int, first: int, asf: AsfSkeleton, path) -> np.ndarray:
     """Every frame, one line at a time: any bone order, precise errors."""
     index = {n: j for j, n in enumerate(asf.skeleton.names)}
     columns = _columns(asf)
@@ -116,8 +165,10 @@ def _frames_line_by_line(lines: list[str], start: int, asf: AsfSkeleton, path) -
             raise MotionFileError(path, line, f"frame {number} (line {frame_line}) has no line for bone "
                                               f"{', '.join(repr(m) for m in missing)}")
 
-    for n, text in enumerate(lines[start:], start + 1):
-        tokens = text.split()
+    last = first - 1
+    for n, _, line in numbered_lines(text, start, first):
+        last = n
+        tokens = line.split()
         if not tokens:
             continue
         if len(tokens) == 1 and _is_count(tokens[0]):
@@ -149,7 +200,7 @@ def _frames_line_by_line(lines: list[str], start: int, asf: AsfSkeleton, path) -
             raise MotionFileError(path, n, f"expected finite numbers for bone '{name}', got '{' '.join(tokens[1:])}'")
         rows[-1][columns[index[name]]] = row
     if number is not None:
-        close_frame(len(lines))
+        close_frame(last)
     return np.array(rows).reshape(len(rows), columns[-1].stop)
 
 
@@ -166,13 +217,11 @@ def _is_number(token: str) -> bool:
     return True
 
 
-def _pose(asf: AsfSkeleton, values: np.ndarray, degrees: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Local translations and quaternions from AMC dof values."""
+def _pose(asf: AsfSkeleton, values: np.ndarray, degrees: bool, translations: np.ndarray,
+          rotations: np.ndarray) -> None:
+    """Fill local translations (at rest offsets) and quaternions (at identity) from AMC dof values."""
     skeleton = asf.skeleton
     frames = len(values)
-    translations = np.repeat(skeleton.offsets[None], frames, axis=0)
-    rotations = np.zeros((frames, len(skeleton), 4))
-    rotations[..., 3] = 1.0
     unit = np.pi / 180 if degrees else 1.0
     for j, (dofs, columns) in enumerate(zip(asf.dofs, _columns(asf))):
         v = values[:, columns]
@@ -195,4 +244,3 @@ def _pose(asf: AsfSkeleton, values: np.ndarray, degrees: bool) -> tuple[np.ndarr
             translations[:, 0] = shift  # the root's translation is absolute, replacing its rest position
         else:
             translations[:, j] += shift @ frame_axes.T
-    return translations, rotations

@@ -6,10 +6,15 @@ joint its own order), and position channels are the joint's local
 translation, replacing its OFFSET. BVH has no unit field; :func:`read_bvh`
 converts to metres with the factor :func:`~dualmotion.io.units.bvh_unit_scale`
 infers from the body's size, unless given one.
+
+Frames are read a chunk at a time straight into the motion's arrays, so a
+file at the value limit takes little more memory than the motion it holds:
+the text is never split into one list of lines or of numbers.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,7 +22,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from dualmotion.errors import MotionFileError
-from dualmotion.io.textfile import MAX_VALUES, check_value_budget, clip_name, read_text
+from dualmotion.io.quaternions import at_rest
+from dualmotion.io.textfile import (CHUNK_VALUES, MAX_VALUES, check_value_budget, clip_name, numbered_lines,
+                                    read_text)
 from dualmotion.io.units import bvh_unit_scale, scaled
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Skeleton
@@ -97,12 +104,16 @@ def parse_bvh(text: str, path: str | Path = "<bvh>") -> Motion:
     >>> raw = parse_bvh(decode_text(upload_bytes, "upload.bvh"), "upload.bvh")  # doctest: +SKIP
     >>> scaled(raw, bvh_unit_scale(raw.skeleton))  # what read_bvh returns      # doctest: +SKIP
     """
-    lines = text.split("\n")
-    motion_at = next((n for n, t in enumerate(lines) if t.split()[:1] == ["MOTION"]), None)
-    if motion_at is None:
-        _parse_hierarchy(_Tokens(lines, path), path, len(lines), "the file ends")  # a cut file: say where
-        raise MotionFileError(path, len(lines), "no MOTION section (expected a line 'MOTION' after the hierarchy)")
-    joints = _parse_hierarchy(_Tokens(lines[:motion_at], path), path, motion_at + 1, "MOTION")
+    lines = numbered_lines(text)
+    hierarchy = []
+    for motion_line, _, line in lines:
+        if line.split()[:1] == ["MOTION"]:
+            break
+        hierarchy.append(line)
+    else:
+        _parse_hierarchy(_Tokens(hierarchy, path), path, len(hierarchy), "the file ends")  # a cut file: say where
+        raise MotionFileError(path, len(hierarchy), "no MOTION section (expected a line 'MOTION' after the hierarchy)")
+    joints = _parse_hierarchy(_Tokens(hierarchy, path), path, motion_line, "MOTION")
     skeleton = Skeleton(
         names=tuple(j.name for j in joints),
         parents=np.array([j.parent for j in joints], dtype=int),
@@ -110,8 +121,12 @@ def parse_bvh(text: str, path: str | Path = "<bvh>") -> Motion:
         channels=tuple(j.channels for j in joints),
         end_sites={k: j.end_site for k, j in enumerate(joints) if j.end_site is not None},
     )
-    fps, values = _parse_frames(lines, motion_at + 1, sum(len(c) for c in skeleton.channels), path)
-    translations, rotations = _pose(skeleton, values)
+    per_frame = sum(len(c) for c in skeleton.channels)
+    fps, frames, frames_line, time_line, start = _frames_header(lines, motion_line, per_frame, path)
+    _check_frame_lines(text, start, time_line, frames, frames_line, per_frame, path)
+    translations, rotations = at_rest(skeleton, frames)
+    for at, values in _frame_values(text, start, time_line, per_frame, path):
+        _pose(skeleton, values, translations[at:at + len(values)], rotations[at:at + len(values)])
     return Motion(skeleton, fps, translations, rotations, clip_name(path))
 
 
@@ -207,20 +222,24 @@ def _channels(tokens: _Tokens, name: str, path, line: int) -> tuple[str, ...]:
     return tuple(channels)
 
 
-def _header_value(lines: list[str], n: int, key: str, path) -> tuple[str, int]:
-    """The value after ``key:`` on the next non-blank line from index ``n``."""
-    while n < len(lines) and not lines[n].strip():
-        n += 1
-    if n >= len(lines):
-        raise MotionFileError(path, len(lines), f"file ends where '{key}:' was expected")
-    head, colon, value = lines[n].partition(":")
-    if not colon or " ".join(head.split()) != key:
-        raise MotionFileError(path, n + 1, f"expected '{key}: ...', got '{lines[n].strip()[:40]}'")
-    return value.strip(), n + 1
+def _header_value(lines: Iterator[tuple[int, int, str]], last: int, key: str, path) -> tuple[str, int, int]:
+    """The value after ``key:`` on the next non-blank line, its line number and where the line ends.
+
+    ``last`` is the number of the line read before, where a file that ends here ends.
+    """
+    for number, end, text in lines:
+        if text.strip():
+            head, colon, value = text.partition(":")
+            if not colon or " ".join(head.split()) != key:
+                raise MotionFileError(path, number, f"expected '{key}: ...', got '{text.strip()[:40]}'")
+            return value.strip(), number, end
+        last = number
+    raise MotionFileError(path, last, f"file ends where '{key}:' was expected")
 
 
-def _parse_frames(lines: list[str], n: int, per_frame: int, path) -> tuple[float, np.ndarray]:
-    value, frames_line = _header_value(lines, n, "Frames", path)
+def _frames_header(lines, motion_line: int, per_frame: int, path) -> tuple[float, int, int, int, int]:
+    """``Frames`` and ``Frame Time``: fps, frames, their line numbers, and where the frame lines start."""
+    value, frames_line, _ = _header_value(lines, motion_line, "Frames", path)
     if not (value.isascii() and value.isdigit()):
         raise MotionFileError(path, frames_line, f"expected a whole number of frames, got '{value}'")
     if len(value) > 18:  # past any budget, and int() refuses strings past 4,300 digits
@@ -228,7 +247,7 @@ def _parse_frames(lines: list[str], n: int, per_frame: int, path) -> tuple[float
                               f"a {len(value)}-digit frame count exceeds the limit of {MAX_VALUES:,} values per file")
     frames = int(value)
     check_value_budget(path, frames_line, frames, per_frame)
-    value, time_line = _header_value(lines, frames_line, "Frame Time", path)
+    value, time_line, start = _header_value(lines, frames_line, "Frame Time", path)
     try:
         frame_time = float(value)
     except ValueError:
@@ -238,25 +257,51 @@ def _parse_frames(lines: list[str], n: int, per_frame: int, path) -> tuple[float
     fps = 1.0 / frame_time
     if round(fps) > 0 and abs(fps - round(fps)) < FPS_SNAP * fps:
         fps = float(round(fps))
+    return fps, frames, frames_line, time_line, start
 
-    rows = [(k + 1, t) for k, t in enumerate(lines[time_line:], time_line) if t.strip()]
-    for line, text in rows[:frames]:
-        got = len(text.split())
+
+def _check_frame_lines(text: str, start: int, time_line: int, frames: int, frames_line: int, per_frame: int,
+                       path) -> None:
+    """Every frame line has ``per_frame`` values and there are ``frames`` of them (blank lines aside)."""
+    rows = last = 0
+    for line, _, row in numbered_lines(text, start, time_line + 1):
+        if not row.strip():
+            continue
+        rows += 1
+        if rows > frames:
+            raise MotionFileError(path, line, f"more frame lines than the {frames} declared on line {frames_line} "
+                                              f"('Frames: {frames}')")
+        got = len(row.split())
         if got != per_frame:
             raise MotionFileError(path, line, f"expected {per_frame} values on a frame line, got {got}")
-    if len(rows) > frames:
-        raise MotionFileError(path, rows[frames][0],
-                              f"more frame lines than the {frames} declared on line {frames_line} ('Frames: {frames}')")
-    if len(rows) < frames:
-        raise MotionFileError(path, rows[-1][0] if rows else time_line,
-                              f"file ends after {len(rows)} of the {frames} frames declared on line {frames_line}")
+        last = line
+    if rows < frames:
+        raise MotionFileError(path, last if rows else time_line,
+                              f"file ends after {rows} of the {frames} frames declared on line {frames_line}")
+
+
+def _frame_values(text: str, start: int, time_line: int, per_frame: int, path) -> Iterator[tuple[int, np.ndarray]]:
+    """``(first frame, values (n, per_frame))`` for consecutive chunks of the (checked) frame lines."""
+    rows: list[tuple[int, str]] = []
+    done = 0
+    for line, _, row in numbered_lines(text, start, time_line + 1):
+        if row.strip():
+            rows.append((line, row))
+            if len(rows) * per_frame >= CHUNK_VALUES:
+                yield done, _values(rows, per_frame, path)
+                done, rows = done + len(rows), []
+    if rows:
+        yield done, _values(rows, per_frame, path)
+
+
+def _values(rows: list[tuple[int, str]], per_frame: int, path) -> np.ndarray:
     try:
-        values = np.array(" ".join(t for _, t in rows).split(), dtype=float).reshape(frames, per_frame)
+        values = np.array(" ".join(t for _, t in rows).split(), dtype=float).reshape(len(rows), per_frame)
     except ValueError:
         values = None
     if values is None or not np.isfinite(values).all():
         _raise_bad_value(rows, path)
-    return fps, values
+    return values
 
 
 def _raise_bad_value(rows: list[tuple[int, str]], path) -> None:
@@ -271,12 +316,9 @@ def _raise_bad_value(rows: list[tuple[int, str]], path) -> None:
     raise AssertionError("a frame value failed to parse but no bad token was found")
 
 
-def _pose(skeleton: Skeleton, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Local translations and quaternions from the channel values, joint by joint."""
+def _pose(skeleton: Skeleton, values: np.ndarray, translations: np.ndarray, rotations: np.ndarray) -> None:
+    """Fill local translations (at rest offsets) and quaternions (at identity) from channel values, joint by joint."""
     frames = len(values)
-    translations = np.repeat(skeleton.offsets[None], frames, axis=0)
-    rotations = np.zeros((frames, len(skeleton), 4))
-    rotations[..., 3] = 1.0
     column = 0
     for j, channels in enumerate(skeleton.channels):
         index = {c: column + k for k, c in enumerate(channels)}
@@ -288,4 +330,3 @@ def _pose(skeleton: Skeleton, values: np.ndarray) -> tuple[np.ndarray, np.ndarra
         if order and frames:
             angles = values[:, [index[f"{a}rotation"] for a in order]]
             rotations[:, j] = Rotation.from_euler(order, angles, degrees=True).as_quat()
-    return translations, rotations

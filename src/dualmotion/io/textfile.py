@@ -12,6 +12,7 @@ import gzip
 import io
 import os
 import zlib
+from collections.abc import Iterator
 from pathlib import Path
 
 from dualmotion.errors import MotionFileError
@@ -22,6 +23,11 @@ GZIP_MAGIC = b"\x1f\x8b"
 MAX_TEXT_BYTES = 1 << 30
 # Frames x channels a file may declare; 50 M float64 values are 400 MB.
 MAX_VALUES = 50_000_000
+# line_chunks splits this much text at a time (plus the rest of a line): 64 kB.
+LINES_CHUNK = 1 << 16
+# The readers convert and pose this many values at a time; as a list of
+# strings their text takes ~60 bytes a value, 4 MB.
+CHUNK_VALUES = 1 << 16
 
 
 def read_text(path: str | Path) -> str:
@@ -81,6 +87,39 @@ def _gunzip(data: bytes, name: str | Path) -> bytes:
                 raise MotionFileError(name, None, f"unzips to more than the {MAX_TEXT_BYTES >> 20} MiB limit for a motion file")
             chunks.append(chunk)
     return b"".join(chunks)
+
+
+def line_chunks(text: str, start: int = 0) -> Iterator[str]:
+    """``text[start:]`` in pieces of whole lines, about :data:`LINES_CHUNK` characters each.
+
+    The newline between two pieces is left out, so splitting each piece on
+    ``"\\n"`` gives the lines of ``text[start:]``, and ``piece.split()`` its
+    tokens: a reader walks a large file without holding a list of all its
+    lines or tokens (which would take several times the text's memory).
+    """
+    while (stop := text.find("\n", start + LINES_CHUNK)) >= 0:
+        yield text[start:stop]
+        start = stop + 1
+    yield text[start:]
+
+
+def numbered_lines(text: str, start: int = 0, number: int = 1) -> Iterator[tuple[int, int, str]]:
+    """``(line number, end, line)`` for each line of ``text[start:]``, ``number`` being the first's.
+
+    The lines are ``text[start:].split("\\n")``'s, a :func:`line_chunks` piece
+    at a time; ``end`` is the offset just past the line's newline, where a
+    second walk can start.
+
+    >>> list(numbered_lines("MOTION\\nFrames: 1\\n"))
+    [(1, 7, 'MOTION'), (2, 17, 'Frames: 1'), (3, 18, '')]
+    """
+    if start > len(text):
+        return
+    for piece in line_chunks(text, start):
+        for line in piece.split("\n"):
+            start += len(line) + 1
+            yield number, start, line
+            number += 1
 
 
 def check_value_budget(path: str | Path, line: int, frames: int, per_frame: int) -> None:
