@@ -9,13 +9,12 @@ Euler angles come from scipy in each joint's own intrinsic order.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from dualmotion.errors import MotionFileError
+from dualmotion.io.atomic import write_atomically
 from dualmotion.motion.euler import euler_degrees
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Skeleton
@@ -36,24 +35,7 @@ def write_bvh(motion: Motion, path: str | Path) -> None:
 
     >>> write_bvh(read_motion("02_01.amc.gz"), "02_01.bvh")  # doctest: +SKIP
     """
-    path = Path(path)
-    text = bvh_text(motion)
-    try:
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as error:
-        raise MotionFileError(path, None, f"cannot write here: {error.strerror}") from None
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="\n") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
-    except OSError as error:
-        os.unlink(temporary)
-        raise MotionFileError(path, None, f"cannot write: {error.strerror}") from None
-    except BaseException:
-        os.unlink(temporary)
-        raise
+    write_atomically(path, bvh_text(motion).encode("utf-8"))
 
 
 def bvh_text(motion: Motion) -> str:
@@ -62,13 +44,8 @@ def bvh_text(motion: Motion) -> str:
     >>> bvh_text(motion).splitlines()[:2]  # doctest: +SKIP
     ['HIERARCHY', 'ROOT Hips']
     """
+    refuse_non_finite(motion)
     skeleton = motion.skeleton
-    for name, array in (("translations", motion.translations), ("rotations", motion.rotations)):
-        bad = np.argwhere(~np.isfinite(array))
-        if len(bad):
-            f, j = bad[0][:2]
-            raise MotionFileError(motion.name or "<motion>", None,
-                                  f"cannot write non-finite {name} (frame {f}, joint '{skeleton.names[j]}')")
     channels = written_channels(motion)
     order = depth_first(skeleton)
     lines = ["HIERARCHY"]
@@ -78,6 +55,16 @@ def bvh_text(motion: Motion) -> str:
     row = " ".join([NUMBER] * values.shape[1])
     lines.extend(row % tuple(r) for r in values)
     return "\n".join(lines) + "\n"
+
+
+def refuse_non_finite(motion: Motion) -> None:
+    """Raise ``MotionFileError`` naming the first frame and joint with a NaN or infinite value."""
+    for name, array in (("translations", motion.translations), ("rotations", motion.rotations)):
+        bad = np.argwhere(~np.isfinite(array))
+        if len(bad):
+            f, j = bad[0][:2]
+            raise MotionFileError(motion.name or "<motion>", None,
+                                  f"cannot write non-finite {name} (frame {f}, joint '{motion.skeleton.names[j]}')")
 
 
 def written_channels(motion: Motion) -> list[tuple[str, ...]]:

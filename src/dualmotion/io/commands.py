@@ -8,23 +8,25 @@ from pathlib import Path
 
 from dualmotion.io.asf_reader import read_asf
 from dualmotion.io.bvh_reader import parse_bvh
-from dualmotion.io.bvh_writer import write_bvh
 from dualmotion.io.load import motion_format, read_motion, subject_asf
+from dualmotion.io.save import output_writer
 from dualmotion.io.textfile import read_text
 from dualmotion.io.units import bvh_unit_scale, scaled
 
 
 def register(subparsers) -> None:
     convert = subparsers.add_parser(
-        "convert", help="convert a motion file (BVH, CMU ASF/AMC, .gz fine) to BVH in metres",
-        description="Convert a motion file to BVH in metres, Y up. CMU AMC clips need their ASF "
-                    "skeleton: given with --asf, or found as <subject>.asf beside the clip.",
-        epilog="example: dualmotion convert 02_01.amc.gz --asf 02.asf -o 02_01.bvh",
+        "convert", help="convert a motion file (BVH, CMU ASF/AMC, .gz fine) to BVH or glTF in metres",
+        description="Convert a motion file to BVH, or to binary glTF (.glb: the skeleton as a skin with a "
+                    "mannequin mesh, the motion as an animation), in metres, Y up. CMU AMC clips need their "
+                    "ASF skeleton: given with --asf, or found as <subject>.asf beside the clip.",
+        epilog="example: dualmotion convert 02_01.amc.gz --asf 02.asf -o 02_01.glb",
     )
     convert.add_argument("input", metavar="INPUT", help=".bvh, .bvh.gz, .amc or .amc.gz file")
     convert.add_argument("--asf", metavar="ASF", help="the AMC's skeleton (default: <subject>.asf beside it)")
     convert.add_argument("--fps", type=float, metavar="F", help="an AMC's frame rate (default 120, CMU's)")
-    convert.add_argument("-o", "--output", required=True, metavar="OUT.bvh", help="BVH file to write")
+    convert.add_argument("-o", "--output", required=True, metavar="OUT",
+                         help="file to write: .bvh for BVH, .glb for binary glTF")
     convert.set_defaults(run=run_convert)
 
     inspect = subparsers.add_parser(
@@ -39,8 +41,9 @@ def register(subparsers) -> None:
 
 
 def run_convert(args: argparse.Namespace) -> None:
+    write = output_writer(args.output)
     motion = read_motion(args.input, args.asf, args.fps)
-    write_bvh(motion, args.output)
+    write(motion, args.output)
     print(f"wrote {args.output}: {len(motion.skeleton)} joints, {motion.n_frames} frames at {motion.fps:g} fps")
 
 

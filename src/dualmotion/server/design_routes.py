@@ -1,4 +1,4 @@
-"""The design endpoints: list, create, step, camera, undo, redo, motion, export, reference.
+"""The design endpoints: list, create, step, camera, undo, redo, motion, export (BVH, glTF), reference.
 
 Each edit returns only after the store has committed it, so the page may
 treat an answer as "saved". Edits carry the revision they were based on;
@@ -15,8 +15,8 @@ from fastapi.responses import Response
 
 from dualmotion.server import models
 from dualmotion.server.designs import DesignStore
-from dualmotion.server.engine_routes import (BVH_RESPONSE, Db, bvh_download, check_windows, composed,
-                                             composed_display, reference_display)
+from dualmotion.server.engine_routes import (BVH_RESPONSE, GLB_RESPONSE, Db, bvh_download, check_windows, composed,
+                                             composed_display, composed_glb, reference_display)
 from dualmotion.server.reference import base_name
 
 router = APIRouter(prefix="/api/designs")
@@ -94,6 +94,13 @@ def export_design(design_id: DesignId, store: Store, db: Db) -> Response:
     """The current state's composed motion as a BVH download named after the design."""
     design, choice = _choice(store, design_id)
     return bvh_download(composed(db, choice), design["name"])
+
+
+@router.get("/{design_id}/export.glb", response_class=Response, responses=GLB_RESPONSE)
+def export_design_glb(design_id: DesignId, store: Store, db: Db) -> Response:
+    """The current state's composed motion as a binary glTF download (mannequin and animation)."""
+    design, choice = _choice(store, design_id)
+    return composed_glb(db, choice, design["name"])
 
 
 @router.put("/{design_id}/reference", response_model=models.DisplayMotion)

@@ -21,9 +21,9 @@ from dualmotion import retrieval
 from dualmotion.compose import Design, compose, place
 from dualmotion.database import LIMBS, Database
 from dualmotion.errors import DatabaseError
-from dualmotion.io import bvh_text
+from dualmotion.io import bvh_text, gltf_bytes
 from dualmotion.motion.motion import Motion
-from dualmotion.motion.profile import detect_profile
+from dualmotion.motion.profile import SkeletonProfile, detect_profile
 from dualmotion.server import models
 from dualmotion.server.display import display_response
 from dualmotion.server.reference import read_reference
@@ -139,20 +139,42 @@ def compose_choice(choice: models.DesignChoice, db: Db) -> Response:
     return composed_display(db, choice)
 
 
+def _attachment(name: str, suffix: str) -> dict:
+    filename = re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.") or "dualmotion"
+    return {"Content-Disposition": f'attachment; filename="{filename}{suffix}"'}
+
+
 def bvh_download(motion: Motion, name: str) -> Response:
     """BVH text offered as a file called after ``name``."""
-    filename = re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.") or "dualmotion"
-    return Response(bvh_text(motion), media_type="text/plain; charset=utf-8",
-                    headers={"Content-Disposition": f'attachment; filename="{filename}.bvh"'})
+    return Response(bvh_text(motion), media_type="text/plain; charset=utf-8", headers=_attachment(name, ".bvh"))
+
+
+def glb_download(motion: Motion, profile: SkeletonProfile, name: str) -> Response:
+    """The motion as binary glTF with its mannequin, offered as a file called after ``name``."""
+    return Response(gltf_bytes(motion, profile), media_type=GLB_TYPE, headers=_attachment(name, ".glb"))
 
 
 BVH_RESPONSE = {200: {"content": {"text/plain": {}}, "description": "BVH file (attachment)"}}
+GLB_TYPE = "model/gltf-binary"
+GLB_RESPONSE = {200: {"content": {GLB_TYPE: {}}, "description": "binary glTF file (attachment)"}}
 
 
 @router.post("/export", response_class=Response, responses=BVH_RESPONSE)
 def export(choice: models.DesignChoice, db: Db) -> Response:
     """The composed motion as a BVH download."""
     return bvh_download(composed(db, choice), f"dualmotion-{choice.global_.window}")
+
+
+def composed_glb(db: Database, choice: models.DesignChoice, name: str) -> Response:
+    """The composed motion as a ``.glb`` download; the mannequin has the body window's skeleton."""
+    return glb_download(composed(db, choice), db.profile_of(window_index(db, choice.global_.window)), name)
+
+
+@router.post("/export.glb", response_class=Response, responses=GLB_RESPONSE)
+def export_glb(choice: models.DesignChoice, db: Db) -> Response:
+    """The composed motion as binary glTF: skeleton, mannequin mesh and animation (what the page's
+    mannequin shows, and a download)."""
+    return composed_glb(db, choice, f"dualmotion-{choice.global_.window}")
 
 
 def reference_display(db: Database, data: bytes, filename: str) -> Response:
@@ -173,3 +195,10 @@ def rest_pose(db: Db) -> Response:
     """The character before the first stroke: one standing frame of the database, at the origin."""
     w = rest_window(db)
     return display_response(db.window_motion(w).window(0, 1), db.profile_of(w))
+
+
+@router.get("/rest-pose.glb", response_class=Response, responses=GLB_RESPONSE)
+def rest_pose_glb(db: Db) -> Response:
+    """``/api/rest-pose`` as binary glTF with its mannequin (one frame)."""
+    w = rest_window(db)
+    return glb_download(db.window_motion(w).window(0, 1), db.profile_of(w), "rest-pose")
