@@ -20,7 +20,6 @@ from schemathesis.specs.openapi.checks import (
     response_schema_conformance,
     status_code_conformance,
 )
-from starlette.types import ASGIApp, Receive, Scope, Send
 
 from dualmotion.database import Database
 from dualmotion.server import create_app
@@ -31,22 +30,11 @@ FUZZ = settings(max_examples=15, derandomize=True, database=None, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large])
 
 
-def without_lifespan(app: ASGIApp) -> ASGIApp:
-    """``app`` with its lifespan answered here: schemathesis ends it after every test, which closes the design store."""
-    async def serve(scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "lifespan":
-            await app(scope, receive, send)
-            return
-        while (await receive())["type"] != "lifespan.shutdown":
-            await send({"type": "lifespan.startup.complete"})
-        await send({"type": "lifespan.shutdown.complete"})
-    return serve
-
-
 # Schemathesis parametrizes at collection, so the app exists at import; its designs live in a temporary folder.
+# Every test runs one lifespan of the same app.
 DESIGNS = tempfile.TemporaryDirectory(prefix="dualmotion-fuzz-")
 schema = schemathesis.openapi.from_asgi(
-    "/openapi.json", without_lifespan(create_app(Database.open_default(), Path(DESIGNS.name) / "designs.sqlite")))
+    "/openapi.json", create_app(Database.open_default(), Path(DESIGNS.name) / "designs.sqlite"))
 
 
 @schema.parametrize()

@@ -2,7 +2,8 @@
 
 >>> from fastapi.testclient import TestClient                        # doctest: +SKIP
 >>> app = create_app(Database.open_default(), tmp_path / "d.sqlite")  # doctest: +SKIP
->>> TestClient(app).get("/api/info").json()["windows"]               # doctest: +SKIP
+>>> with TestClient(app) as client:                                   # doctest: +SKIP
+...     client.get("/api/designs").json()
 """
 
 from __future__ import annotations
@@ -33,19 +34,28 @@ ERROR_RESPONSES = {"4XX": {"description": "The request was wrong: a readable mes
 
 
 def create_app(db: Database, designs_path: str | Path) -> FastAPI:
-    """The app serving ``db`` (a loaded motion database) and the designs stored at ``designs_path``."""
+    """The app serving ``db`` (a loaded motion database) and the designs stored at ``designs_path``.
+
+    The design store is open while the app runs (each lifespan opens it and
+    closes it again), so one app can be started, stopped and started again.
+    It is opened once here too, so that a path that cannot hold a store is
+    refused by this call rather than at start-up (and a damaged file is
+    moved aside now).
+    """
     check_three()
-    store = DesignStore.open(designs_path)
+    DesignStore.open(designs_path).close()
 
     @asynccontextmanager
     async def lifespan(app: FastAPI):
-        yield
-        store.close()
+        app.state.designs = DesignStore.open(designs_path)
+        try:
+            yield
+        finally:
+            app.state.designs.close()
 
     app = FastAPI(title="DualMotion", version=__version__, lifespan=lifespan, responses=ERROR_RESPONSES,
                   description="Sketch rough strokes, get character animation from real motion capture.")
     app.state.db = db
-    app.state.designs = store
     app.add_middleware(BodyLimit)
     app.add_exception_handler(DualMotionError, _input_error)
     app.add_exception_handler(RequestValidationError, _invalid_request)
