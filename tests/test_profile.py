@@ -150,3 +150,15 @@ def test_ambiguous_names_are_reported_not_guessed():
     skeleton = Skeleton(names, parents, np.ones((len(names), 3)), (("Zrotation",),) * len(names))
     with pytest.raises(ProfileError, match=r"left_hand is ambiguous \(LeftHandA, LeftHandB\)"):
         detect_profile(skeleton)
+
+
+def test_mixamo_and_unreal_names_are_detected(mocap):
+    from retarget_rigs import mixamo, unreal
+    assert detect_profile(mixamo(mocap).skeleton).names() == {
+        role: "mixamorig:" + name for role, name in zip(ROLES, (
+            "Hips", "Neck", "Head", "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand", "RightShoulder",
+            "RightArm", "RightForeArm", "RightHand", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase",
+            "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase"))}
+    assert tuple(detect_profile(unreal(mocap).skeleton).names().values()) == (
+        "pelvis", "neck_01", "head", "clavicle_l", "upperarm_l", "lowerarm_l", "hand_l", "clavicle_r", "upperarm_r",
+        "lowerarm_r", "hand_r", "thigh_l", "calf_l", "foot_l", "ball_l", "thigh_r", "calf_r", "foot_r", "ball_r")

@@ -3,14 +3,16 @@
 DualMotion needs to know a few joints of any skeleton: the root, the head
 chain, the two arm chains and the legs. :func:`detect_profile` finds them
 for the rigs we meet (CMU ASF, CMU BVH conversions in Motionbuilder and
-3dsMax naming, Bandai Namco, the iClone ``CC_Base_`` game rig) from a few
-name patterns and the hierarchy:
+3dsMax naming, Bandai Namco, the iClone ``CC_Base_`` game rig, Mixamo's
+``mixamorig:`` names, the Unreal mannequin's ``pelvis``, ``spine_01``,
+``hand_l``) from a few name patterns and the hierarchy:
 
 - by name: ``head`` (``head``), each side's ``hand`` (``hand|wrist``),
-  ``ankle`` (``foot|ankle``) and ``toe`` (``toe``, below the ankle); among
-  the joints that match, the one nearest the root wins, so ``lwrist`` beats
-  ``lhand`` and ``LeftHand`` beats ``LeftHandIndex1``. Twist and share
-  bones (helpers of game rigs) never play a role.
+  ``ankle`` (``foot|ankle``) and ``toe`` (``toe|ball``, below the ankle);
+  among the joints that match, the one nearest the root wins, so ``lwrist``
+  beats ``lhand`` and ``LeftHand`` beats ``LeftHandIndex1``. Twist and share
+  bones (helpers of game rigs) and Unreal's ``ik_`` bones never play a
+  role. A namespace (``mixamorig:``) is not part of the name read.
 - by hierarchy: ``elbow``, ``shoulder`` (upper arm) and ``clavicle`` are
   the hand's parent, grandparent and great-grandparent; ``knee`` and
   ``hip`` the ankle's parent and grandparent; ``root`` is where the legs
@@ -19,20 +21,17 @@ name patterns and the hierarchy:
   clavicles branch off.
 
 Sides are read from the name: ``Left…``, ``L`` before a capital or ``_``,
-lowercase ``l`` before a lowercase letter, or a ``_L``/``L_`` token (and
-likewise for right).
+lowercase ``l`` before a lowercase letter, a ``_L``/``L_`` token, or a
+trailing ``_l`` (and likewise for right).
 
 Any other skeleton needs a mapping, a JSON object from role to joint name,
 where the roles given override detection and the rest are still detected::
 
-    {"root": "pelvis", "neck": "neck_01", "head": "head",
-     "left_clavicle": "clavicle_l", "left_shoulder": "upperarm_l",
-     "left_elbow": "lowerarm_l", "left_hand": "hand_l",
-     "right_clavicle": "clavicle_r", "right_shoulder": "upperarm_r",
-     "right_elbow": "lowerarm_r", "right_hand": "hand_r",
-     "left_hip": "thigh_l", "left_knee": "calf_l", "left_ankle": "foot_l",
-     "left_toe": "ball_l", "right_hip": "thigh_r", "right_knee": "calf_r",
-     "right_ankle": "foot_r", "right_toe": "ball_r"}
+    {"root": "Bip01 Pelvis", "neck": "Bip01 Neck", "head": "Bip01 Head",
+     "left_clavicle": "Bip01 L Clavicle", "left_shoulder": "Bip01 L UpperArm",
+     "left_elbow": "Bip01 L Forearm", "left_hand": "Bip01 L Hand", ...}
+
+(3ds Max Biped names, whose spaced ``L`` no side pattern reads).
 
 ``dualmotion/motion/profiles/cmu-asf.json`` is a complete example.
 """
@@ -59,16 +58,17 @@ LIMB_ENDS = {"head": "head", "left_hand": "left_hand", "right_hand": "right_hand
 LIMBS = tuple(LIMB_CHAIN_STARTS)
 
 SIDE_PATTERNS = {
-    "left": re.compile(r"^(Left|L(?=[A-Z_])|l(?=[a-z]))|(^|_)L(_|$)"),
-    "right": re.compile(r"^(Right|R(?=[A-Z_])|r(?=[a-z]))|(^|_)R(_|$)"),
+    "left": re.compile(r"^(Left|L(?=[A-Z_])|l(?=[a-z]))|(^|_)L(_|$)|_l$"),
+    "right": re.compile(r"^(Right|R(?=[A-Z_])|r(?=[a-z]))|(^|_)R(_|$)|_r$"),
 }
 NAME_PATTERNS = {
     "head": re.compile("head", re.I),
     "hand": re.compile("hand|wrist", re.I),
     "ankle": re.compile("foot|ankle", re.I),
-    "toe": re.compile("toe", re.I),
+    "toe": re.compile("toe|ball", re.I),
 }
-HELPER = re.compile("twist|share", re.I)
+HELPER = re.compile("twist|share|^ik_", re.I)
+NAMESPACE = re.compile(r"^.*:")  # mixamorig:LeftHand reads as LeftHand
 # Each role lies strictly below the one before it in the hierarchy.
 CHAINS = (("root", "neck", "head"),) + tuple(
     ("root",) + tuple(f"{side}_{role}" for role in part) for side in SIDE_PATTERNS for part in (ARM, LEG))
@@ -233,13 +233,13 @@ def _mapped_roles(skeleton: Skeleton, mapping: dict[str, str]) -> dict[str, int]
 def _topmost(skeleton: Skeleton, pattern: re.Pattern, side: str | None, candidates, role: str,
              problems: list[str]) -> int | None:
     """The matching joint nearest the root, or None (noting why in ``problems``)."""
-    names = skeleton.names
+    names = [NAMESPACE.sub("", name) for name in skeleton.names]
     matches = {j for j in candidates
                if pattern.search(names[j]) and not HELPER.search(names[j])
                and (side is None or SIDE_PATTERNS[side].search(names[j]))}
     top = [j for j in sorted(matches) if not matches.intersection(_ancestors(skeleton, j)[1:])]
     if len(top) > 1:
-        problems.append(f"{role} is ambiguous ({', '.join(names[j] for j in top)})")
+        problems.append(f"{role} is ambiguous ({', '.join(skeleton.names[j] for j in top)})")
         return None
     return top[0] if top else None
 
@@ -260,7 +260,7 @@ def _walk_up(skeleton: Skeleton, roles: dict[str, int], start: str, above: list[
 
 def _parent(skeleton: Skeleton, joint: int) -> int:
     joint = int(skeleton.parents[joint])
-    while joint >= 0 and HELPER.search(skeleton.names[joint]):
+    while joint >= 0 and HELPER.search(NAMESPACE.sub("", skeleton.names[joint])):
         joint = int(skeleton.parents[joint])
     return joint
 
