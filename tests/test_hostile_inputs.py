@@ -170,7 +170,7 @@ def test_unknown_windows_are_404_everywhere(client, db, window):
     assert_readable(client.post(f"/api/designs/{design['id']}/steps", json={"base_revision": 0, "state": state}), 404)
 
 
-@pytest.mark.parametrize("limb", ["tail", "Head", "left hand", "", "left_foot", "__proto__"])
+@pytest.mark.parametrize("limb", ["tail", "Head", "left hand", "", "left_leg", "__proto__"])
 def test_unknown_limbs_are_422_everywhere(client, db, stroke, limb):
     window = db.window_ids[0]
     assert_readable(client.post("/api/query/local", json={"limb": limb, "points": stroke, "camera": CAMERA_JSON}), 422)

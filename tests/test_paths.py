@@ -32,6 +32,12 @@ HOSTILE_NAMES = [
 PATH_LIKE = re.compile(r"path|file|dir|folder|url|uri|location", re.IGNORECASE)
 
 
+def admits_text(prop: dict) -> bool:
+    """Whether a property's schema lets a string through (directly or in one of its alternatives)."""
+    return prop.get("type") in (None, "string") and not prop.get("anyOf") or any(
+        admits_text(option) for option in prop.get("anyOf", []) if option.get("type") != "null")
+
+
 def input_names(schema: dict, node, seen: set[str]) -> list[tuple[str, dict]]:
     """Every (property name, property schema) a request body can carry, following $refs."""
     if isinstance(node, dict):
@@ -58,7 +64,9 @@ def test_no_request_input_is_a_path(client):
             inputs += [(route, method, name, prop)
                        for name, prop in input_names(schema, operation.get("requestBody", {}), set())]
     assert len(inputs) > 20
-    path_like = [(route, method, name) for route, method, name, prop in inputs if PATH_LIKE.search(name)]
+    # Named like a path and able to hold text (a limb's "path" of 3-D points cannot name a file).
+    path_like = [(route, method, name) for route, method, name, prop in inputs
+                 if PATH_LIKE.search(name) and admits_text(prop)]
     # The one exception is the reference upload (shown, or kept with a design): its file's bytes, parsed in memory.
     assert sorted(path_like) == [("/api/designs/{design_id}/reference", "put", "file"), ("/api/reference", "post", "file")]
     for upload in [prop for route, _, name, prop in inputs if name == "file"]:
