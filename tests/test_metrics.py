@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+import json
+from dataclasses import asdict, fields
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from dualmotion.cli import main
 from dualmotion.errors import CompositionError
-from dualmotion.evaluate.metrics import (euler_mse, geodesic_error, motion_errors,
+from dualmotion.evaluate.metrics import (UNITS, MotionErrors, euler_mse, geodesic_error, motion_errors,
                                          position_error, wrap_degrees)
+from dualmotion.evaluate.study import INTERFACES, Trial
+from dualmotion.evaluate.summary import summarise
 from dualmotion.io import write_bvh
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.skeleton import Skeleton
@@ -114,11 +119,39 @@ def test_mismatched_skeletons_and_lengths_are_errors():
         geodesic_error(slow, a)
 
 
-def test_eval_command_prints_all_three(tmp_path, capsys):
+@pytest.fixture
+def bent_and_rest(tmp_path) -> list[str]:
+    """Two BVH files of a three-joint chain: the spine bent 90° about Z, and at rest."""
     s = chain_skeleton()
     paths = tmp_path / "bent.bvh", tmp_path / "rest.bvh"
     write_bvh(posed(s, {1: ("ZXY", [90, 0, 0])}, frames=2), paths[0])
     write_bvh(posed(s, {}, frames=2), paths[1])
-    assert main(["eval", str(paths[0]), str(paths[1])]) == 0
-    values = {line.split()[0]: float(line.split()[1]) for line in capsys.readouterr().out.splitlines()}
-    assert values == pytest.approx({"euler_mse": 2700.0, "geodesic": 30.0, "position": np.sqrt(2) / 3}, abs=1e-3)
+    return [str(p) for p in paths]
+
+
+EXPECTED = {"euler_mse": 2700.0, "geodesic_deg": 30.0, "position_m": np.sqrt(2) / 3}
+
+
+def test_eval_command_prints_all_three_with_their_units(bent_and_rest, capsys):
+    assert main(["eval", *bent_and_rest]) == 0
+    rows = [line.split()[:3] for line in capsys.readouterr().out.splitlines()]
+    assert {name: float(value) for name, value, _ in rows} == pytest.approx(EXPECTED, abs=1e-3)
+    assert [(name, unit) for name, _, unit in rows] == [("euler_mse", "deg²"), ("geodesic_deg", "deg"),
+                                                        ("position_m", "m")]
+
+
+def test_eval_json_has_the_same_names(bent_and_rest, capsys):
+    assert main(["eval", "--json", *bent_and_rest]) == 0
+    assert json.loads(capsys.readouterr().out) == pytest.approx(EXPECTED, abs=1e-3)
+
+
+def test_eval_names_are_the_study_csv_columns():
+    """``dualmotion eval``'s names are trials.csv's columns and results.csv's column stems."""
+    blank = {f.name: {"int": 1, "str": "", "float": 0.0}[f.type] for f in fields(Trial)}
+    trials = [Trial(**{**blank, "reference": "R1", "user": user, "interface": interface, "euler_mse": 100.0 * user + k,
+                       "geodesic_deg": 10.0 + k, "position_m": 0.1 + k})
+              for user in (0, 1, 2) for k, interface in enumerate(INTERFACES)]
+    assert set(UNITS) == {f.name for f in fields(MotionErrors)}
+    assert set(UNITS) <= set(asdict(trials[0]))
+    results_columns = set(summarise(trials, ["R1"])[0])
+    assert {f"{name}_{interface}_mean" for name in UNITS for interface in INTERFACES} <= results_columns

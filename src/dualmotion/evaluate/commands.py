@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import json
 import time
+from dataclasses import asdict
 from pathlib import Path
 
 from dualmotion.database import open_database
-from dualmotion.evaluate.metrics import motion_errors
+from dualmotion.evaluate.metrics import UNITS, motion_errors
 from dualmotion.io import read_motion
+
+MEANINGS = {"euler_mse": "mean squared Euler-angle difference (paper eq. 5)",
+            "geodesic_deg": "mean angle between joint rotations",
+            "position_m": "mean distance between world joint positions"}
 
 
 def register(subparsers) -> None:
@@ -21,6 +27,8 @@ def register(subparsers) -> None:
         epilog="example: dualmotion eval designed.bvh reference.bvh")
     evaluate.add_argument("motion", metavar="MOTION", help="the motion to judge (.bvh, .amc, .gz fine)")
     evaluate.add_argument("reference", metavar="REFERENCE", help="the motion it should match")
+    evaluate.add_argument("--json", action="store_true",
+                          help="print {euler_mse, geodesic_deg, position_m} as JSON instead of a table")
     evaluate.set_defaults(run=run_eval)
 
     study = subparsers.add_parser(
@@ -38,12 +46,13 @@ def register(subparsers) -> None:
 
 
 def run_eval(args: argparse.Namespace) -> None:
-    errors = motion_errors(read_motion(args.motion), read_motion(args.reference))
-    rows = [("euler_mse", f"{errors.euler_mse:.3f}", "deg^2", "mean squared Euler-angle difference (paper eq. 5)"),
-            ("geodesic", f"{errors.geodesic_deg:.3f}", "deg", "mean angle between joint rotations"),
-            ("position", f"{errors.position_m:.4f}", "m", "mean distance between world joint positions")]
-    for name, value, unit, meaning in rows:
-        print(f"{name:<10} {value:>12} {unit:<6} {meaning}")
+    """The three errors under the names the study's CSV files use (:data:`~dualmotion.evaluate.metrics.UNITS`)."""
+    errors = asdict(motion_errors(read_motion(args.motion), read_motion(args.reference)))
+    if args.json:
+        print(json.dumps(errors))
+        return
+    for name, value in errors.items():
+        print(f"{name:<12} {value:>12.4f} {UNITS[name]:<4} {MEANINGS[name]}")
 
 
 def run_study_command(args: argparse.Namespace) -> None:

@@ -22,6 +22,11 @@ from dualmotion.errors import CompositionError
 from dualmotion.motion.euler import euler_degrees
 from dualmotion.motion.motion import Motion
 
+# Each error's unit, by the one name the error has everywhere: a MotionErrors
+# field, a column of the study's CSV files, a row of `dualmotion eval` and a
+# key of its --json (the name ends in the unit, but for the MSE's deg²).
+UNITS = {"euler_mse": "deg²", "geodesic_deg": "deg", "position_m": "m"}
+
 
 @dataclass(frozen=True)
 class MotionErrors:

@@ -16,12 +16,12 @@ from dualmotion.database import Database
 from dualmotion.evaluate import simulated_user, user_cameras
 from dualmotion.evaluate.chart import write_chart
 from dualmotion.evaluate.diagnosis import diagnose
+from dualmotion.evaluate.metrics import UNITS
 from dualmotion.evaluate.references import Reference
 from dualmotion.evaluate.simulated_user import NoiseModel
 from dualmotion.evaluate.study import Trial
 from dualmotion.evaluate.summary import METRICS, summarise
 
-UNITS = {"euler_mse": "deg²", "geodesic_deg": "deg", "position_m": "m"}
 LABELS = {"euler_mse": "Euler MSE", "geodesic_deg": "geodesic angle", "position_m": "joint position error"}
 DIGITS = {"euler_mse": 1, "geodesic_deg": 2, "position_m": 3}
 

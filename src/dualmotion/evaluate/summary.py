@@ -13,9 +13,10 @@ import math
 import numpy as np
 from scipy.stats import ttest_rel
 
+from dualmotion.evaluate.metrics import UNITS
 from dualmotion.evaluate.study import INTERFACES, Trial
 
-METRICS = ("euler_mse", "geodesic_deg", "position_m")
+METRICS = tuple(UNITS)
 
 
 def summarise(trials: list[Trial], names: list[str]) -> list[dict]:
