@@ -21,6 +21,7 @@ COMMAND_MODULES = [
     "dualmotion.database.commands",
     "dualmotion.retrieval.commands",
     "dualmotion.compose.commands",
+    "dualmotion.retarget.commands",
     "dualmotion.evaluate.commands",
     "dualmotion.server.commands",
 ]
