@@ -30,9 +30,10 @@ chromium:
 	@command -v chromium >/dev/null || { echo "Installing Debian's chromium ..."; \
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
 
+# Its glTF importer needs Debian's NumPy.
 blender:
-	@command -v blender >/dev/null || { echo "Installing Debian's blender ..."; \
-		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq blender >/dev/null; }
+	@{ command -v blender && dpkg -s python3-numpy; } >/dev/null 2>&1 || { echo "Installing Debian's blender ..."; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq blender python3-numpy >/dev/null; }
 
 run: setup
 	$(BIN)/dualmotion serve

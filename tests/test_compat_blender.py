@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -41,10 +42,32 @@ with open(OUT, "w") as out:
 Y_UP_TO_Z_UP = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]])
 
 
-def test_blender_bone_heads_match_our_joints(mocap, tmp_path):
+def run_blender(script: str, out: Path, **names) -> dict:
+    """The JSON that ``script`` writes to ``OUT`` in headless Blender, ``names`` defined before it."""
     blender = shutil.which("blender")
     if blender is None:
         pytest.skip("blender is not installed (make test-compat installs Debian's blender)")
+    prelude = "".join(f"{name} = {value!r}\n" for name, value in {**names, "OUT": str(out)}.items())
+    run = subprocess.run([blender, "-b", "--factory-startup", "--python-expr", prelude + script],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0 and out.exists(), run.stdout[-2000:] + run.stderr[-2000:]
+    return json.loads(out.read_text())
+
+
+def worst_head_errors(motions: dict, heads: dict, frames) -> dict:
+    """Per file, the largest distance between Blender's bone heads (``heads[path][frame][bone]``)
+    and our joints turned Z up."""
+    worst = {}
+    for path, motion in motions.items():
+        ours = motion.global_positions() @ Y_UP_TO_Z_UP.T
+        for frame in frames:
+            theirs = np.array([heads[path][str(frame)][name] for name in motion.skeleton.names])
+            worst[path] = max(worst.get(path, 0.0), float(np.abs(theirs - ours[frame]).max()))
+    print({p.rsplit("/", 1)[-1]: f"{e:.2e} m" for p, e in worst.items()})
+    return worst
+
+
+def test_blender_bone_heads_match_our_joints(mocap, tmp_path):
     sources = {
         "asf-amc": mocap / "cmu-asfamc/02_01.amc.gz",
         "cmu-bvh-3dsmax": mocap / "cmu-bvh/131_01.bvh.gz",
@@ -55,18 +78,6 @@ def test_blender_bone_heads_match_our_joints(mocap, tmp_path):
     for kind, source in sources.items():
         motions[str(tmp_path / f"{kind}.bvh")] = motion = read_motion(source).window(0, max(FRAMES) + 1)
         write_bvh(motion, tmp_path / f"{kind}.bvh")
-    out = tmp_path / "heads.json"
-    script = f"PATHS = {list(motions)!r}\nFRAMES = {FRAMES!r}\nOUT = {str(out)!r}\n" + IMPORT_AND_REPORT
-    run = subprocess.run([blender, "-b", "--factory-startup", "--python-expr", script],
-                         capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0 and out.exists(), run.stdout[-2000:] + run.stderr[-2000:]
-    report = json.loads(out.read_text())
-    worst = {}
-    for path, motion in motions.items():
-        ours = motion.global_positions() @ Y_UP_TO_Z_UP.T
-        for frame in FRAMES:
-            heads = report[path][str(frame)]
-            theirs = np.array([heads[name] for name in motion.skeleton.names])
-            worst[path] = max(worst.get(path, 0.0), float(np.abs(theirs - ours[frame]).max()))
-    print({p.rsplit("/", 1)[-1]: f"{e:.2e} m" for p, e in worst.items()})
+    report = run_blender(IMPORT_AND_REPORT, tmp_path / "heads.json", PATHS=list(motions), FRAMES=FRAMES)
+    worst = worst_head_errors(motions, report, FRAMES)
     assert max(worst.values()) < 1e-4, worst

@@ -22,7 +22,7 @@ function describe(detail) {
   return JSON.stringify(detail);
 }
 
-async function request(method, path, body, { signal, keepalive = false } = {}) {
+async function request(method, path, body, { signal, keepalive = false, bytes = false } = {}) {
   const init = { method, signal, keepalive, headers: {} };
   if (body instanceof FormData) {
     init.body = body;
@@ -44,6 +44,7 @@ async function request(method, path, body, { signal, keepalive = false } = {}) {
     } catch { /* not JSON: keep the status line */ }
     throw new ApiError(message, response.status);
   }
+  if (bytes) return response.arrayBuffer();
   return response.status === 204 ? null : response.json();
 }
 
@@ -52,6 +53,8 @@ const get = (path, options) => request('GET', path, undefined, options);
 
 export const info = () => get('/api/info');
 export const restPose = () => get('/api/rest-pose');
+// Binary glTF (skeleton, mannequin mesh, animation) as an ArrayBuffer.
+export const restPoseGlb = () => request('GET', '/api/rest-pose.glb', undefined, { bytes: true });
 
 export const queryGlobal = ({ points, camera, partial, signal }) =>
   post('/api/query/global', { points, camera, space: 'ground', k: 5, partial }, { signal });
@@ -63,6 +66,7 @@ export const queryOneStageLimb = ({ limb, points, camera, design, partial, signa
   post('/api/query/one-stage-limb', { limb, points, camera, design, k: 5, partial }, { signal });
 
 export const compose = (choice) => post('/api/compose', choice);
+export const exportGlb = (choice) => post('/api/export.glb', choice, { bytes: true });
 
 function fileForm(file) {
   const form = new FormData();
@@ -80,7 +84,7 @@ export const addStep = (id, body) => post(`/api/designs/${id}/steps`, body);
 export const putCamera = (id, body) => request('PUT', `/api/designs/${id}/camera`, body, { keepalive: true });
 export const undo = (id) => post(`/api/designs/${id}/undo`);
 export const redo = (id) => post(`/api/designs/${id}/redo`);
-export const exportUrl = (id) => `/api/designs/${id}/export.bvh`;
+export const exportUrl = (id, format = 'bvh') => `/api/designs/${id}/export.${format}`;
 export const putReference = (id, file) => request('PUT', `/api/designs/${id}/reference`, fileForm(file));
 export const getReference = (id) => get(`/api/designs/${id}/reference`);
 export const deleteReference = (id) => request('DELETE', `/api/designs/${id}/reference`);

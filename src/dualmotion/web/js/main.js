@@ -16,6 +16,7 @@ import { DesignStore, emptyState, rememberDesign, requestedDesign } from './desi
 import { applyGlobalCamera, defaultGlobalCamera, isGlobalCamera, orbitGlobal, panGlobal, zoomGlobal } from './global_camera.js';
 import { LimbPath } from './limb_path.js';
 import { LiveQuery } from './live_query.js';
+import { CharacterView, bindMannequinToggle, mannequinWanted, withGlb } from './mannequin_view.js';
 import { bindLoadDialog, showLoadDialog } from './load_dialog.js';
 import { applyLocalCamera, defaultLocalCamera, isLocalCamera, localPose, orbitLocal, zoomLocal } from './local_camera.js';
 import { MotionCache, choiceOf, choiceWith } from './motions.js';
@@ -25,7 +26,6 @@ import { ReferenceView } from './reference_view.js';
 import { cameraJson, createScene } from './scene.js';
 import { anchorPath } from './screen_path.js';
 import { Shadows } from './shadows.js';
-import { SkeletonView } from './skeleton_view.js';
 import { StrokeInput } from './stroke_input.js';
 import { Timeline } from './timeline.js';
 import { initToasts, toast, toastError } from './toast.js';
@@ -109,7 +109,7 @@ function syncShadows() {
 
 // ---- motions ----
 
-const motions = new MotionCache((choice) => track(api.compose(choice)));
+const motions = new MotionCache((choice) => track(api.compose(choice)).then((m) => withGlb(m, () => track(api.exportGlb(choice)))));
 
 let motionToken = 0;
 
@@ -135,7 +135,7 @@ function showCharacter() {
     character?.dispose();
     character = null;
     if (shown) {
-      character = new SkeletonView(shown, { color: preview ? 0x7b8bb0 : 0x4c5d7a });
+      character = new CharacterView(shown, { color: preview ? 0x7b8bb0 : 0x4c5d7a, mannequin: mannequinWanted(), error: toastError });
       view.scene.add(character.object);
     }
   }
@@ -338,20 +338,20 @@ function setLimb(limb) {
   viewChanged(true);
 }
 
-async function save() {
+async function save(format = 'bvh') {
   if (!design.id) {
     toast('Nothing to save yet: draw where the character should go.');
     return;
   }
   await design.flushCamera();
   await design.queue;
-  const response = await track(fetch(api.exportUrl(design.id)));
+  const response = await track(fetch(api.exportUrl(design.id, format)));
   if (!response.ok) {
     let message = `Export failed (${response.status})`;
     try { message = (await response.json()).detail; } catch { /* keep the status */ }
     throw new Error(message);
   }
-  const name = /filename="([^"]+)"/.exec(response.headers.get('Content-Disposition') ?? '')?.[1] ?? 'dualmotion.bvh';
+  const name = /filename="([^"]+)"/.exec(response.headers.get('Content-Disposition') ?? '')?.[1] ?? `dualmotion.${format}`;
   const link = document.createElement('a');
   link.href = URL.createObjectURL(await response.blob());
   link.download = name;
@@ -406,7 +406,8 @@ bindToolbar(document, {
   undo: run(() => design.design?.can_undo && design.undo()),
   redo: run(() => design.design?.can_redo && design.redo()),
   load: run(() => showLoadDialog($('load-dialog'), design.id)),
-  save: run(save),
+  save: run(() => save('bvh')),
+  saveGlb: run(() => save('glb')),
   tool: (tool) => { ui.tool = tool; refreshUi(); },
   stage: setStage,
   limb: setLimb,
@@ -428,6 +429,7 @@ bindLoadDialog($('load-dialog'), {
 });
 
 $('reference-close').addEventListener('click', closeReference);
+bindMannequinToggle($('mannequin'), (on) => character?.showMannequin(on));
 
 new StrokeInput(canvas, {
   mode: () => ui.tool,
@@ -554,6 +556,7 @@ window.dualmotion = Object.freeze({
       placement: state.global?.placement ?? null,
       frame: player.frame, frames: player.frames, playing: player.playing,
       character: !character ? null : character.motion === rest ? 'rest' : character.motion === preview ? 'preview' : 'motion',
+      mannequin: !!character?.showingMannequin,
       timelineGhosts: timeline.count, reference: reference.motion ? reference.motion.frames : 0,
       pending: pending + design.busy + (design.cameraState ? 1 : 0), drawing: !!session, hint: $('hint').hidden ? '' : $('hint').textContent,
       camera: contextCamera(c), canvas: { width: view.size.width, height: view.size.height },
@@ -565,7 +568,7 @@ async function start() {
   const asked = requestedDesign();
   const mode = asked.mode === 'one-stage' ? 'one-stage' : 'two-stage';
   applyState(emptyState(mode), true);
-  track(api.restPose()).then((m) => { rest = m; showCharacter(); }, toastError);
+  track(api.restPose()).then((m) => { rest = withGlb(m, () => track(api.restPoseGlb())); showCharacter(); }, toastError);
   if (asked.id && !(await design.open(asked.id))) newDesign(mode);
   if (!asked.id) rememberDesign(null, mode);
   refreshUi();

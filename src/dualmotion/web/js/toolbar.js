@@ -1,8 +1,8 @@
-// The tool panel (undo, redo, load, save, draw, select, pan, zoom) and the
+// The tool panel (undo, redo, load, save as BVH or glTF, draw, select, pan, zoom) and the
 // stage panel (global / local, and the limb), with their keyboard shortcuts.
 // Buttons only call `actions`; `renderToolbar` shows the state it is given.
 //
-//   bindToolbar(document, { undo, redo, load, save, tool, stage, limb, togglePlay });
+//   bindToolbar(document, { undo, redo, load, save, saveGlb, tool, stage, limb, togglePlay });
 //   renderToolbar(document, { tool: 'draw', stage: 'global', target: 'body', mode: 'two-stage',
 //                             canUndo: true, canRedo: false, canSave: true, canLocal: true });
 
@@ -49,6 +49,7 @@ export function renderToolbar(root, ui) {
   root.querySelector('[data-action="undo"]').disabled = !ui.canUndo;
   root.querySelector('[data-action="redo"]').disabled = !ui.canRedo;
   root.querySelector('[data-action="save"]').disabled = !ui.canSave;
+  for (const b of root.querySelectorAll('[data-action="saveGlb"]')) b.disabled = !ui.canSave;
   for (const b of root.querySelectorAll('[data-tool]')) check(b, b.dataset.tool === ui.tool);
   for (const b of root.querySelectorAll('[data-stage]')) check(b, b.dataset.stage === ui.stage);
   const local = root.querySelector('[data-stage="local"]');
