@@ -16,4 +16,9 @@ Layers, bottom up::
     server    FastAPI app that serves the web page in ``web``
 """
 
+from dualmotion import kernel_cache
+
+# Before any kernel module is imported: numba reads its cache folder once.
+kernel_cache.configure()
+
 __version__ = "0.1.0"
