@@ -1,4 +1,5 @@
-"""The design endpoints: list, create, step, camera, undo, redo, motion, export (BVH, glTF), reference.
+"""The design endpoints: list, create, step, camera, undo, redo, motion, export (BVH, glTF, BVH on
+another skeleton), reference.
 
 Each edit returns only after the store has committed it, so the page may
 treat an answer as "saved". Edits carry the revision they were based on;
@@ -8,16 +9,18 @@ a stale one gets 409 and the current revision in the detail.
 from __future__ import annotations
 
 import json
+import re
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, HTTPException, Path, Request, UploadFile
 from fastapi.responses import Response
 
+from dualmotion.retarget import retarget
 from dualmotion.server import models
 from dualmotion.server.designs import DesignStore
 from dualmotion.server.engine_routes import (BVH_RESPONSE, GLB_RESPONSE, Db, bvh_download, check_windows, composed,
                                              composed_display, composed_glb, reference_display)
-from dualmotion.server.reference import base_name
+from dualmotion.server.reference import base_name, read_upload
 
 router = APIRouter(prefix="/api/designs")
 
@@ -94,6 +97,18 @@ def export_design(design_id: DesignId, store: Store, db: Db) -> Response:
     """The current state's composed motion as a BVH download named after the design."""
     design, choice = _choice(store, design_id)
     return bvh_download(composed(db, choice), design["name"])
+
+
+@router.post("/{design_id}/export.bvh", response_class=Response, responses=BVH_RESPONSE)
+def export_design_on(design_id: DesignId, file: UploadFile, store: Store, db: Db) -> Response:
+    """The current state's composed motion retargeted onto the skeleton of an uploaded BVH file
+    (plain or gzipped, the reference upload's limits; its offsets or first frame are its rest), as a
+    BVH download named after the design and the file; 422 for a file that is not a BVH or whose
+    roles cannot be found."""
+    design, choice = _choice(store, design_id)
+    name = base_name(file.filename or "target.bvh")
+    motion = retarget(composed(db, choice), read_upload(file.file.read(), name))
+    return bvh_download(motion, f"{design['name']}-on-{re.sub(r'(?i)[.]bvh([.]gz)?$', '', name)}")
 
 
 @router.get("/{design_id}/export.glb", response_class=Response, responses=GLB_RESPONSE)

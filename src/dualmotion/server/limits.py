@@ -22,8 +22,8 @@ UPLOAD_LIMIT = 16 * MB
 JSON_LIMIT = 4 * MB
 # What multipart framing adds around an uploaded file.
 MULTIPART_SLACK = 64 * 1024
-# A reference to show, or one to keep with a design.
-UPLOAD_PATH = re.compile(r"/api(/designs/\d+)?/reference")
+# A reference to show, or one to keep with a design; a target skeleton to export a design onto.
+UPLOAD_PATH = re.compile(r"/api(/designs/\d+)?/reference|/api/designs/\d+/export\.bvh")
 # Starlette spools an uploaded file past 1 MB to a temporary file on disk;
 # uploads are parsed in memory, so keep any allowed one there.
 MultiPartParser.spool_max_size = UPLOAD_LIMIT + MULTIPART_SLACK

@@ -38,11 +38,21 @@ def read_reference(data: bytes, filename: str, fps: float) -> Motion:
     >>> read_reference(Path("02_01.bvh.gz").read_bytes(), "02_01.bvh.gz", 30).fps  # doctest: +SKIP
     30.0
     """
+    return resample(read_upload(data, filename), fps)
+
+
+def read_upload(data: bytes, filename: str) -> Motion:
+    """The motion in an uploaded ``.bvh`` / ``.bvh.gz`` file, in metres, at its own rate (a target
+    skeleton's file: its skeleton and first frame are what counts).
+
+    >>> read_upload(Path("character.bvh").read_bytes(), "character.bvh").skeleton.names[0]  # doctest: +SKIP
+    'mixamorig:Hips'
+    """
     name = base_name(filename)
     if not name.lower().endswith(SUFFIXES):
         raise MotionFileError(name, None, "expected a BVH file (.bvh or .bvh.gz)")
     motion = parse_bvh(decode_text(_unzipped(data, name), name), name)
-    return resample(scaled(motion, bvh_unit_scale(motion.skeleton)), fps)
+    return scaled(motion, bvh_unit_scale(motion.skeleton))
 
 
 def base_name(filename: str) -> str:
