@@ -12,10 +12,12 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from dualmotion.compose import Design, compose
 from dualmotion.errors import ProfileError
 from dualmotion.io import read_bvh, read_motion, write_bvh
+from dualmotion.motion.kinematics import forward_kinematics
 from dualmotion.motion.profile import detect_profile
 from dualmotion.retarget import retarget
 from dualmotion.retarget.feet import CONTACT, foot_heights
@@ -106,3 +108,17 @@ def test_a_map_file_names_the_roles_of_an_unknown_target(design, mocap):
     target = replace(original, skeleton=renamed)
     assert np.allclose(retarget(design, target, mapping).global_positions(),
                        retarget(design, original).global_positions())
+
+
+def test_onto_its_own_skeleton_every_paired_joint_turns_exactly_as_before(design):
+    """Twist included: carried world rotations, not only directions. Joints no role covers (CMU's
+    lhand, lfingers, lthumb) keep their rest instead."""
+    result = retarget(design, design)
+    ours = Rotation.from_quat(forward_kinematics(result.skeleton.parents, result.translations, result.rotations)[1]
+                              .reshape(-1, 4))
+    theirs = Rotation.from_quat(forward_kinematics(design.skeleton.parents, design.translations, design.rotations)[1]
+                                .reshape(-1, 4))
+    turned = np.degrees((ours.inv() * theirs).magnitude()).reshape(design.n_frames, -1).max(axis=0)
+    unpaired = {"lhand", "lfingers", "lthumb", "rhand", "rfingers", "rthumb"}
+    assert {name for name, angle in zip(design.skeleton.names, turned) if angle > 1e-6} == unpaired
+    assert np.abs(result.global_positions() - design.global_positions()).max() < FOOT_TOLERANCE

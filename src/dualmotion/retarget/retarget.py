@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dualmotion.errors import ProfileError
+from dualmotion.errors import MotionFileError, ProfileError
 from dualmotion.motion.kinematics import forward_kinematics
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.profile import SkeletonProfile, detect_profile
@@ -41,6 +41,8 @@ def retarget(motion: Motion, target: Motion, target_mapping: dict[str, str] | No
     ``floor`` is the height of ``motion``'s floor. Raises ProfileError naming the skeleton whose
     roles are missing.
     """
+    if not motion.n_frames:
+        raise MotionFileError(motion.name or "the motion", None, "has no frames to retarget")
     source_profile = _profile(motion, source_mapping, "the motion", "--source-map")
     target_profile = _profile(target, target_mapping, "the target skeleton", "--map")
     source_rest = rest_pose(motion, source_profile)
