@@ -131,8 +131,9 @@ def test_the_left_hand_drawn_in_the_local_stage_is_grafted_onto_the_body(session
 
 def test_save_downloads_the_composite_as_a_bvh_that_reads_back(session, server, tmp_path):
     page, facts = session
+    page.get_by_test_id("save").click()
     with page.expect_download() as download:
-        page.get_by_test_id("save").click()
+        page.get_by_test_id("save-database").click()  # Save offers the database skeleton or the user's
     path = tmp_path / download.value.suggested_filename
     download.value.save_as(path)
     assert path.suffix == ".bvh"

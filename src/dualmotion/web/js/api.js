@@ -85,6 +85,8 @@ export const putCamera = (id, body) => request('PUT', `/api/designs/${id}/camera
 export const undo = (id) => post(`/api/designs/${id}/undo`);
 export const redo = (id) => post(`/api/designs/${id}/redo`);
 export const exportUrl = (id, format = 'bvh') => `/api/designs/${id}/export.${format}`;
+// The design retargeted onto the skeleton of a BVH file of the user's: the raw response, to download.
+export const exportOnto = (id, file) => fetch(exportUrl(id), { method: 'POST', body: fileForm(file) });
 export const putReference = (id, file) => request('PUT', `/api/designs/${id}/reference`, fileForm(file));
 export const getReference = (id) => get(`/api/designs/${id}/reference`);
 export const deleteReference = (id) => request('DELETE', `/api/designs/${id}/reference`);

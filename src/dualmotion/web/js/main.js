@@ -23,6 +23,7 @@ import { MotionCache, choiceOf, choiceWith } from './motions.js';
 import { Overlay } from './overlay.js';
 import { Player } from './player.js';
 import { ReferenceView } from './reference_view.js';
+import { bindSaveDialog } from './save_dialog.js';
 import { cameraJson, createScene } from './scene.js';
 import { anchorPath } from './screen_path.js';
 import { Shadows } from './shadows.js';
@@ -338,14 +339,20 @@ function setLimb(limb) {
   viewChanged(true);
 }
 
-async function save(format = 'bvh') {
+/** Save as BVH: a dialog offers the database's skeleton or one of the user's (a BVH file to retarget onto). */
+function offerSave() {
+  if (!design.id) toast('Nothing to save yet: draw where the character should go.');
+  else $('save-dialog').showModal();
+}
+
+async function save(format = 'bvh', target = null) {
   if (!design.id) {
     toast('Nothing to save yet: draw where the character should go.');
     return;
   }
   await design.flushCamera();
   await design.queue;
-  const response = await track(fetch(api.exportUrl(design.id, format)));
+  const response = await track(target ? api.exportOnto(design.id, target) : fetch(api.exportUrl(design.id, format)));
   if (!response.ok) {
     let message = `Export failed (${response.status})`;
     try { message = (await response.json()).detail; } catch { /* keep the status */ }
@@ -406,7 +413,7 @@ bindToolbar(document, {
   undo: run(() => design.design?.can_undo && design.undo()),
   redo: run(() => design.design?.can_redo && design.redo()),
   load: run(() => showLoadDialog($('load-dialog'), design.id)),
-  save: run(() => save('bvh')),
+  save: offerSave,
   saveGlb: run(() => save('glb')),
   tool: (tool) => { ui.tool = tool; refreshUi(); },
   stage: setStage,
@@ -420,6 +427,11 @@ bindControls(document.querySelector('.controls'), {
   timeline: (on) => { ui.timeline = on; showCharacter(); viewChanged(true); },
   interval: (k) => { ui.interval = k; showCharacter(); viewChanged(); },
   radius: (r) => { ui.localCam.distance = r; viewChanged(); },
+});
+
+bindSaveDialog($('save-dialog'), {
+  database: run(() => save('bvh')),
+  target: run((file) => save('bvh', file)),
 });
 
 bindLoadDialog($('load-dialog'), {
