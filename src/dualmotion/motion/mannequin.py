@@ -117,20 +117,20 @@ def _frame(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return u, np.cross(axis, u)
 
 
-def _lathe(centre, axis, profile_x, profile_r, normal_x, normal_r):
+def _lathe(centre, axis, poles, profile_x, profile_r, normal_x, normal_r):
     """Rings of a surface of revolution plus a pole at each end: positions, normals, triangles.
 
-    ``profile_*`` run from the start pole to the end pole (poles excluded): axial
-    position, radius, and the normal's axial and radial parts.
+    ``poles`` are the ends' axial positions; ``profile_*`` run from the start pole
+    to the end pole (poles excluded): axial position, radius, and the normal's
+    axial and radial parts.
     """
     u, v = _frame(axis)
     angle = np.linspace(0, 2 * np.pi, SEGMENTS, endpoint=False)
     around = np.cos(angle)[:, None] * u + np.sin(angle)[:, None] * v  # (S, 3)
     ring_points = centre + profile_x[:, None, None] * axis + profile_r[:, None, None] * around
     ring_normals = normal_x[:, None, None] * axis + normal_r[:, None, None] * around
-    start = centre + (profile_x[0] - profile_r[0]) * axis  # poles one radius past the last rings
-    end = centre + (profile_x[-1] + profile_r[-1]) * axis
-    positions = np.concatenate([[start], ring_points.reshape(-1, 3), [end]])
+    ends = centre + np.outer(poles, axis)
+    positions = np.concatenate([ends[:1], ring_points.reshape(-1, 3), ends[1:]])
     normals = np.concatenate([[-axis], ring_normals.reshape(-1, 3), [axis]])
     rings, s = len(profile_x), SEGMENTS
     k = np.arange(s)
@@ -157,7 +157,7 @@ def _capsule(a, b, r0, r1, joint, before, after):
     r = np.concatenate([r0 * np.sin(cap), r0 + (r1 - r0) * body, r1 * np.sin(cap[::-1])])
     nx = np.concatenate([-np.cos(cap), np.full(len(body), np.sin(slope)), np.cos(cap[::-1])])
     nr = np.concatenate([np.sin(cap), np.full(len(body), np.cos(slope)), np.sin(cap[::-1])])
-    positions, normals, triangles = _lathe(a, axis, x, r, nx, nr)
+    positions, normals, triangles = _lathe(a, axis, [-r0, length + r1], x, r, nx, nr)
     along = np.clip((positions - a) @ axis, 0, length)
     zone = min(BLEND, 0.35 * length)
     w_before = 0.5 * _smooth(1 - along / zone) if before >= 0 else 0 * along
@@ -171,8 +171,8 @@ def _sphere(centre, radius, joint):
     """A sphere following ``joint`` alone."""
     polar = np.linspace(0, np.pi, 2 * CAP_RINGS + 3)[1:-1]
     axis = np.array([0.0, 1.0, 0.0])
-    positions, normals, triangles = _lathe(centre, axis, -radius * np.cos(polar), radius * np.sin(polar),
-                                           -np.cos(polar), np.sin(polar))
+    positions, normals, triangles = _lathe(centre, axis, [-radius, radius], -radius * np.cos(polar),
+                                           radius * np.sin(polar), -np.cos(polar), np.sin(polar))
     joints = np.tile([joint, 0, 0, 0], (len(positions), 1))
     weights = np.tile([1.0, 0.0, 0.0, 0.0], (len(positions), 1))
     return positions, normals, joints, weights, triangles
