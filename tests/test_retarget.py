@@ -122,3 +122,25 @@ def test_onto_its_own_skeleton_every_paired_joint_turns_exactly_as_before(design
     unpaired = {"lhand", "lfingers", "lthumb", "rhand", "rfingers", "rthumb"}
     assert {name for name, angle in zip(design.skeleton.names, turned) if angle > 1e-6} == unpaired
     assert np.abs(result.global_positions() - design.global_positions()).max() < FOOT_TOLERANCE
+
+
+def test_rests_and_pairs_of_real_rigs(design, mocap):
+    """The offsets are the rest where they stand (CMU, Mixamo), else the first frame (the iClone rig's
+    Z-up root, Bandai Namco's bones along X); limbs pair role for role, the spine by arc length."""
+    source_profile = detect_profile(design.skeleton)
+    source_rest = rest_pose(design, source_profile)
+    kinds = {}
+    for rig, target in targets(mocap).items():
+        profile = detect_profile(target.skeleton)
+        rest = rest_pose(target, profile)
+        kinds[rig] = rest.kind
+        bones = pair_bones(source_profile, source_rest.positions, profile, rest.positions)
+        named = {target.skeleton.names[b.joint]: design.skeleton.names[b.twist] for b in bones}
+        if rig == "bandai-namco":
+            assert named == {"Hips": "root", "Spine": "upperback", "Chest": "thorax", "Neck": "lowerneck",
+                             "Head": "head", **{f"{bandai}_{s}": f"{s.lower()}{cmu}" for s in "LR" for bandai, cmu in (
+                                 ("Shoulder", "clavicle"), ("UpperArm", "humerus"), ("LowerArm", "radius"),
+                                 ("Hand", "wrist"), ("UpperLeg", "femur"), ("LowerLeg", "tibia"), ("Foot", "foot"),
+                                 ("Toes", "toes"))}}
+    assert kinds == {"cc-base": "first frame", "bandai-namco": "first frame", "mixamo": "offsets"}
+    assert source_rest.kind == "offsets"
