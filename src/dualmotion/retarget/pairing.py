@@ -7,9 +7,10 @@ The axis has as many joints as each rig likes (CMU's ASF has lowerback,
 upperback, thorax, lowerneck, upperneck; Bandai Namco has Spine, Chest,
 Neck), so its two sections, root to neck and neck to head, pair by arc
 length at rest: a target bone covering a stretch of its section points like
-the chord over the same stretch of the source's section. The head, the
-hands and the toes end their chains; they, and bones of no length, only
-turn as their source joint turns.
+the chord over the same stretch of the source's section. The root, the
+head, the hands and the toes only turn as their source joint turns (the
+root as the source's root: the hips face the same way), and so do bones
+of no length.
 
 >>> bones = pair_bones(source_profile, source_rest.positions, target_profile, target_rest.positions)  # doctest: +SKIP
 >>> [(target.names[b.joint], source.names[b.twist]) for b in bones][:2]                             # doctest: +SKIP
@@ -57,9 +58,10 @@ def pair_bones(source: SkeletonProfile, source_rest: np.ndarray,
         bones.append(_bone(target, target_rest, target.joint(a), target.joint(b), ((s, s, 0.0), (t, t, 0.0)), s))
     for role in ENDS:
         bones.append(Bone(target.joint(role), -1, ((0, 0, 0.0), (0, 0, 0.0)), source.joint(role)))
-    root = [b for b in bones if b.joint == target.root]
-    if root:  # the root turns the hips as the source's root does, whatever its first stretch of spine
-        bones[bones.index(root[0])] = Bone(root[0].joint, root[0].end, root[0].source, source.root)
+    # The root turns the whole body as the source's root does, so the hips face as the source's:
+    # pointed along the spine it would follow the lower back's bend instead (50° in a cartwheel).
+    root = next(k for k, b in enumerate(bones) if b.joint == target.root)
+    bones[root] = Bone(target.root, -1, bones[root].source, source.root)
     return sorted(bones, key=lambda b: b.joint)
 
 

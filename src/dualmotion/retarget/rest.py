@@ -135,7 +135,7 @@ def swing(a: np.ndarray, b: np.ndarray) -> Rotation:
 
 def frame_turn(primary_from, secondary_from, primary_to, secondary_to) -> Rotation:
     """The rotation taking ``primary_from`` onto ``primary_to`` exactly, and ``secondary_from`` as near
-    ``secondary_to`` as that allows (the root: its bone up the spine, then the hip line)."""
+    ``secondary_to`` as that allows (the root: its spine, root -> neck, then the hip line)."""
     return Rotation.from_matrix(_basis(primary_to, secondary_to) @ _basis(primary_from, secondary_from).T)
 
 
