@@ -1,7 +1,7 @@
 """A design retargeted onto other rigs loads in Blender (Debian's 3.4) with our poses.
 
 The BVH files ``dualmotion retarget`` writes for the iClone ``CC_Base`` rig, the Bandai
-Namco skeleton and a Mixamo-named A-pose rig are imported by Blender; its bone heads on
+Namco skeleton, a Mixamo-named A-pose rig and Unreal mannequin names are imported by Blender; its bone heads on
 several frames must be our forward kinematics to 1e-4 m (after its Y-up to Z-up turn).
 Run by ``make test-compat``, which installs Blender; skipped without it.
 """

@@ -2,7 +2,8 @@
 is the target's.
 
 Targets: the iClone ``CC_Base`` game rig (101 joints, Z-up root, twist bones), the Bandai Namco
-skeleton (bones along local X, rest taken from its first frame) and a Mixamo-named rig in an A-pose.
+skeleton (bones along local X, rest taken from its first frame), a Mixamo-named rig in an A-pose
+and the Bandai Namco skeleton with Unreal mannequin names.
 The written BVH is read back, so what is checked is what a user gets.
 """
 
@@ -33,7 +34,7 @@ MAX_TURN_DEG = 3.0
 def targets(mocap):
     return {"cc-base": read_motion(mocap / "iclone-cmu07/007_01.bvh.gz"),
             "bandai-namco": read_motion(mocap / "bandai-namco/dataset-1/dataset-1_walk_normal_001.bvh.gz"),
-            "mixamo": mixamo(mocap)}
+            "mixamo": mixamo(mocap), "unreal": unreal(mocap)}
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +58,7 @@ def bone_angles(source, result, target):
     return np.stack(angles, axis=1), [target.skeleton.names[b.joint] for b in bones]
 
 
-@pytest.mark.parametrize("rig", ["cc-base", "bandai-namco", "mixamo"])
+@pytest.mark.parametrize("rig", ["cc-base", "bandai-namco", "mixamo", "unreal"])
 def test_a_design_on_another_rig_points_every_bone_as_the_source_and_keeps_its_feet(rig, design, mocap, tmp_path):
     target = targets(mocap)[rig]
     write_bvh(retarget(design, target), tmp_path / "out.bvh")
@@ -74,7 +75,7 @@ def test_a_design_on_another_rig_points_every_bone_as_the_source_and_keeps_its_f
     source_feet = foot_heights(design.global_positions(), detect_profile(design.skeleton), 0.0)
     target_feet = foot_heights(result.global_positions(), detect_profile(skeleton), 0.0)
     contact = source_feet <= CONTACT
-    print(f"{rig}: worst bone {worst.max():.3f}° ({names[worst.argmax()]}), feet in contact "
+    print(f"{rig}: worst bone {worst.max():.1e}° ({names[worst.argmax()]}), feet in contact "
           f"{target_feet[contact].min():+.4f}..{target_feet[contact].max():+.4f} m over {contact.sum()} foot-frames")
     assert worst.max() <= MAX_ANGLE_DEG, dict(zip(names, worst.round(2)))
     assert contact.sum() > 20
@@ -142,5 +143,6 @@ def test_rests_and_pairs_of_real_rigs(design, mocap):
                                  ("Shoulder", "clavicle"), ("UpperArm", "humerus"), ("LowerArm", "radius"),
                                  ("Hand", "wrist"), ("UpperLeg", "femur"), ("LowerLeg", "tibia"), ("Foot", "foot"),
                                  ("Toes", "toes"))}}
-    assert kinds == {"cc-base": "first frame", "bandai-namco": "first frame", "mixamo": "offsets"}
+    assert kinds == {"cc-base": "first frame", "bandai-namco": "first frame", "mixamo": "offsets",
+                     "unreal": "first frame"}
     assert source_rest.kind == "offsets"
