@@ -1,0 +1,67 @@
+"""Two-bone IK: turn the hip and knee so the ankle reaches a target.
+
+The analytic solution for a chain of two bones (Holden, "Simple Two Joint
+IK"): the knee bends about the normal of the hip-knee-ankle plane until
+the hip-ankle distance is the target's, the hip turns about the same
+normal to bring the ankle back on its old line, then about the axis
+between the old and the target line. The knee therefore turns as a hinge
+in its own bend plane, and the knee keeps pointing where it pointed. A
+target out of reach is moved onto the nearest reachable distance (leg
+straight, or folded). The foot keeps its world orientation, or takes the
+one given, so a planted foot stays as it was on the floor.
+
+>>> rotations = leg_ik(motion.rotations, positions, world, skeleton.parents,
+...                    (hip, knee, ankle), targets)  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+REACH = 1e-4  # metres kept from a straight (or folded) leg: its bend plane stays defined
+
+
+def leg_ik(rotations: np.ndarray, positions: np.ndarray, world: np.ndarray, parents: np.ndarray,
+           leg: tuple[int, int, int], targets: np.ndarray, foot: np.ndarray | None = None) -> np.ndarray:
+    """Local rotations ``(F, J, 4)`` with ``leg`` = (hip, knee, ankle) turned to put the ankle at ``targets (F, 3)``.
+
+    ``positions`` and ``world`` are the frames' world joint positions and rotations (forward
+    kinematics of ``rotations``); the knee must be the ankle's parent and the hip the knee's.
+    The ankle's world rotation becomes ``foot (F, 4)``, by default the one it had.
+    """
+    hip, knee, ankle = leg
+    a, b, c = positions[:, hip], positions[:, knee], positions[:, ankle]
+    thigh = np.linalg.norm(b - a, axis=-1)
+    shin = np.linalg.norm(c - b, axis=-1)
+    reach = np.clip(np.linalg.norm(targets - a, axis=-1), np.abs(thigh - shin) + REACH, thigh + shin - REACH)
+
+    bend_axis = _unit(np.cross(c - a, b - a))
+    hip_angle = _cosine_angle((thigh ** 2 + reach ** 2 - shin ** 2) / (2 * thigh * reach))
+    knee_angle = _cosine_angle((thigh ** 2 + shin ** 2 - reach ** 2) / (2 * thigh * shin))
+    bend = Rotation.from_rotvec(bend_axis * (knee_angle - _angle(a - b, c - b))[:, None])
+    lift = Rotation.from_rotvec(bend_axis * (hip_angle - _angle(c - a, b - a))[:, None])
+    aim = Rotation.from_rotvec(_unit(np.cross(c - a, targets - a)) * _angle(c - a, targets - a)[:, None])
+
+    old_hip, old_knee = (Rotation.from_quat(world[:, j]) for j in leg[:2])
+    old_ankle = Rotation.from_quat(world[:, ankle] if foot is None else foot)
+    new_hip = aim * lift * old_hip
+    new_knee = aim * lift * bend * old_knee
+    result = rotations.copy()
+    result[:, hip] = (Rotation.from_quat(world[:, parents[hip]]).inv() * new_hip).as_quat()
+    result[:, knee] = (new_hip.inv() * new_knee).as_quat()
+    result[:, ankle] = (new_knee.inv() * old_ankle).as_quat()
+    return result
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, norm, out=np.zeros_like(v), where=norm > 1e-12)
+
+
+def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.einsum("...d,...d->...", u, v))
+
+
+def _cosine_angle(cosine: np.ndarray) -> np.ndarray:
+    return np.arccos(np.clip(cosine, -1.0, 1.0))
