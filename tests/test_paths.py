@@ -67,8 +67,10 @@ def test_no_request_input_is_a_path(client):
     # Named like a path and able to hold text (a limb's "path" of 3-D points cannot name a file).
     path_like = [(route, method, name) for route, method, name, prop in inputs
                  if PATH_LIKE.search(name) and admits_text(prop)]
-    # The one exception is the reference upload (shown, or kept with a design): its file's bytes, parsed in memory.
-    assert sorted(path_like) == [("/api/designs/{design_id}/reference", "put", "file"), ("/api/reference", "post", "file")]
+    # The exceptions are uploads, the reference (shown, or kept with a design) and the skeleton to save a design
+    # on: their files' bytes, parsed in memory.
+    assert sorted(path_like) == [("/api/designs/{design_id}/export.bvh", "post", "file"),
+                                 ("/api/designs/{design_id}/reference", "put", "file"), ("/api/reference", "post", "file")]
     for upload in [prop for route, _, name, prop in inputs if name == "file"]:
         assert upload.get("format") == "binary" or upload.get("contentMediaType") == "application/octet-stream"
 
