@@ -153,10 +153,24 @@ class Database:
         if not 0 <= w < self.n_windows:
             raise DatabaseError(f"no window {w}: the database has windows 0 to {self.n_windows - 1}")
         c, start = int(self.window_clip[w]), int(self.window_start[w])
-        motion = self.clip_motion(c, start, start + self.window_length)
+        motion = self.segment_motion(c, start, start + self.window_length)
+        motion.name = self.window_ids[w]
+        return motion
+
+    def segment_motion(self, c: int, start: int, stop: int) -> Motion:
+        """Frames ``start:stop`` of clip ``c`` normalised as a window is: its centre of mass starts
+        above the origin (x = z = 0), floor at y = 0, heading as captured.
+
+        >>> db.segment_motion(0, 30, 75).n_frames  # doctest: +SKIP
+        45
+        """
+        frames = self.clips[c].frames if 0 <= c < len(self.clips) else 0
+        if not 0 <= start < stop <= frames:
+            raise DatabaseError(f"no frames {start}:{stop} in clip {c} ({frames} frames)")
+        motion = self.clip_motion(c, start, stop)
         # Joint 0 is the root of the hierarchy: moving it moves the whole body.
         motion.translations[:, 0, [0, 2]] -= self.com[self.clips[c].frame_offset + start, [0, 2]]
-        motion.name = self.window_ids[w]
+        motion.name = f"{self.clips[c].id}[{start}:{stop}]"
         return motion
 
     def profile_of(self, w: int) -> SkeletonProfile:

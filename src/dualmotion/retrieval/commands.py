@@ -21,6 +21,7 @@ from dualmotion.errors import CameraError, CompositionError, DatabaseError, Dual
 from dualmotion.motion.body_paths import body_paths
 from dualmotion.sketch.camera import Camera
 from dualmotion.retrieval.queries import SPACES, left_out, query_global, query_local
+from dualmotion.retrieval.sequence import query_sequence
 from dualmotion.sketch.stroke import clean_stroke
 
 STAGES = ("global", "local")
@@ -36,6 +37,9 @@ def register(subparsers) -> None:
                        help="global stage: compare in canvas pixels (the paper) or on the ground in metres, "
                             "candidates turned to the stroke's direction (default: screen)")
     query.add_argument("-k", type=int, default=5, help="how many matches (default: 5)")
+    query.add_argument("--sequence", action="store_true",
+                       help="global stage: match a long stroke with a sequence of clip segments, each joined to "
+                            "the one before (a stroke one window covers gives one-segment sequences)")
     query.add_argument("--partial", action="store_true",
                        help="match the stroke to the best beginning of each trajectory (a stroke being drawn)")
     query.add_argument("--stroke", type=Path, required=True, metavar="STROKE.json",
@@ -72,6 +76,11 @@ def run_query(args: argparse.Namespace) -> None:
         raise StrokeError(f"{args.stroke}: a query needs \"points\"")
     db = _database(args)
     design = _design(args)
+    if args.sequence:
+        if args.stage != "global":
+            raise StrokeError("--sequence is for --stage global: a sequence follows the body's path")
+        _print_sequences(args, query_sequence(db, points, camera, k=args.k, partial=args.partial))
+        return
     if args.stage == "global":
         matches = query_global(db, points, camera, space=args.space, k=args.k, partial=args.partial)
     else:
@@ -150,6 +159,17 @@ def _points(points) -> np.ndarray:
 
 def _database(args: argparse.Namespace) -> Database:
     return open_database(args.db)
+
+
+def _print_sequences(args: argparse.Namespace, sequences) -> None:
+    if args.json:
+        print(json.dumps([s.to_json() for s in sequences]))
+        return
+    print(f"{'rank':>4}  {'cost m':>8}  {'frames':>6}  segments")
+    for rank, s in enumerate(sequences, 1):
+        frames = sum(segment.stop - segment.start for segment in s.segments)
+        parts = ", ".join(f"{segment.clip}[{segment.start}:{segment.stop}]" for segment in s.segments)
+        print(f"{rank:>4}  {s.distance:>8.3f}  {frames:>6}  {parts}{'' if s.exact else '  (within the bound)'}")
 
 
 def _design(args: argparse.Namespace) -> Design | None:

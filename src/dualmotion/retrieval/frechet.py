@@ -80,6 +80,32 @@ def frechet_squared(p: np.ndarray, q: np.ndarray, limit: float, partial: bool) -
     return previous[m - 1] if high == m - 1 else np.inf
 
 
+@njit(cache=True)
+def best_prefix(p: np.ndarray, q: np.ndarray) -> tuple[float, int]:
+    """``(distance, j)``: the partial-stroke distance of ``p (n, 2)`` to ``q (m, 2)`` and the last point
+    ``j`` of the best prefix ``q[:j + 1]`` (the earliest, among equals), for where a matched part ends.
+
+    >>> best_prefix(np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([[0.0, 0.0], [1.0, 0.0], [5.0, 0.0]]))
+    (0.0, 1)
+    """
+    n, m = p.shape[0], q.shape[0]
+    row = np.empty(m)
+    c = 0.0
+    for j in range(m):
+        c = max(c, (p[0, 0] - q[j, 0]) ** 2 + (p[0, 1] - q[j, 1]) ** 2)
+        row[j] = c
+    for i in range(1, n):
+        diagonal = row[0]
+        row[0] = max(row[0], (p[i, 0] - q[0, 0]) ** 2 + (p[i, 1] - q[0, 1]) ** 2)
+        for j in range(1, m):
+            up = row[j]
+            d = (p[i, 0] - q[j, 0]) ** 2 + (p[i, 1] - q[j, 1]) ** 2
+            row[j] = max(d, min(up, diagonal, row[j - 1]))
+            diagonal = up
+    j = int(np.argmin(row))
+    return math.sqrt(row[j]), j
+
+
 def frechet(p: np.ndarray, q: np.ndarray, partial: bool = False) -> float:
     """Discrete Fréchet distance between polylines ``p (n, 2)`` and ``q (m, 2)``.
 

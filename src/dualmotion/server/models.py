@@ -21,6 +21,8 @@ from dualmotion.retrieval.queries import FAR_PIXELS
 from dualmotion.sketch.stroke import MAX_STROKE_POINTS
 
 MAX_MATCHES = 50
+# Segments in one sequence design: a design is at most a minute long, and a segment at least a third of a second.
+MAX_SEGMENTS = 200
 # The page's own view state (orbit target, distances, ...): small by nature.
 MAX_CAMERA_STATE_BYTES = 16_384
 
@@ -139,6 +141,37 @@ class QueryResult(BaseModel):
     elapsed_ms: float
     left_out: LeftOut = Field(description="windows the query could not consider (a design's body they "
                                           "cannot be grafted onto), and why")
+
+
+class Segment(Strict):
+    """Frames ``start:stop`` (database rate, ``stop`` exclusive) of clip ``clip``, placed by ``placement``."""
+
+    clip: Annotated[str, Field(min_length=1, max_length=200, examples=["16_15"])]
+    start: Natural
+    stop: Natural
+    placement: Placement = Placement()
+
+
+class SequenceDesign(Strict):
+    """Clip segments, each joined to the one before (what ``POST /api/query/sequence`` returns, less
+    its cost and shadow); grafting limbs onto a sequence is not supported yet, so ``limbs`` is empty."""
+
+    segments: Annotated[list[Segment], Field(min_length=1, max_length=MAX_SEGMENTS)]
+    limbs: Annotated[dict[Limb, WindowId], Field(max_length=0)] = {}
+
+
+class SequenceMatch(BaseModel):
+    segments: list[Segment]
+    distance: float
+    polyline: list[Point]
+    bound: float | None = Field(description="metres: no sequence outside the parts' candidates costs less "
+                                            "(null: every window was a candidate)")
+    exact: bool = Field(description="provably among the exact best sequences for the stroke's parts")
+
+
+class SequenceResult(BaseModel):
+    sequences: list[SequenceMatch]
+    elapsed_ms: float
 
 
 def _small_json(value: dict[str, Any]) -> dict[str, Any]:

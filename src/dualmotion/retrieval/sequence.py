@@ -1,0 +1,243 @@
+"""Long strokes as sequences of clip segments: which stretch of which clip walks each part of the path.
+
+A stroke on the ground longer than one window can cover is cut by arc
+length into ``n`` equal parts of at most ``PART`` metres. Each part is
+matched like a ground-space global query with a partial stroke: every
+window turned to the part's direction and placed at its start, and the
+part matched to the window's best beginning, which is where the segment
+stops. A sequence takes one segment per part, each placed as its part's
+match placed it (so the sequence follows the stroke, with no drift); its
+cost is the sum of its segments' Fréchet distances to their parts (metres)
+plus, at each junction, a transition cost: how far apart the two poses are,
+as motion matching measures it (the end effectors relative to the centre
+of mass in the body frame, their velocities and the centre of mass's, one
+frame each side), and how far the following segment starts from where the
+one before would be a frame later, on the ground and in heading
+(:func:`transition_cost`). What is left of the jump is blended away where
+the segments are joined (:func:`~dualmotion.compose.transition.join`).
+
+The ``k`` best sequences are exact among those whose segments are each
+among the ``candidates`` best windows of their part (k-best Viterbi over
+the parts). Any other sequence uses a window ranked below ``candidates`` in
+some part, so it costs at least ``bound``: that part's ``candidates``-th
+distance plus the best distance of every other part (transitions cost
+nothing at least). Each match carries that bound; one whose cost does not
+exceed it is provably among the exact top ``k`` for the parts
+(``SequenceMatch.exact``), and any other is at most ``cost - bound`` from
+a cheaper sequence the search did not look at.
+
+A stroke one window covers (``n == 1``) is the plain ground-space global
+query: each match a one-segment sequence of its whole window.
+
+>>> best = query_sequence(db, long_stroke_px, camera, k=5)[0]         # doctest: +SKIP
+>>> [s.to_json()["clip"] for s in best.segments]                       # doctest: +SKIP
+['16_15', '16_22', '09_12']
+>>> motion = compose_sequence(db, best.segments)  # best.polyline is its centre of mass  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dualmotion.compose.sequence import Segment, compose_sequence
+from dualmotion.errors import StrokeError
+from dualmotion.motion.body_frame import yaw_rotation
+from dualmotion.motion.mass import centre_of_mass
+from dualmotion.retrieval.candidates import candidate_curve, ground_yaw, path_length
+from dualmotion.retrieval.frechet import best_prefix
+from dualmotion.retrieval.index import ground_candidates
+from dualmotion.retrieval.queries import FAR_PIXELS, WORLD, _check_k, _search, ground_query, query_global
+from dualmotion.sketch.camera import Camera
+from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
+
+PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's window covers about that
+CANDIDATES = 16  # windows kept per part
+SHORTEST = 10  # frames: a segment is at least this long (a third of a second)
+VELOCITY_TIME = 0.1  # seconds: velocities weigh in the transition cost as offsets over this long
+HEADING_METRES = 0.5  # a turn at a junction costs as much as a step this far sideways per radian
+
+
+@dataclass(frozen=True, eq=False)
+class SequenceMatch:
+    """A sequence of segments for a stroke: its cost (metres), its centre-of-mass path on the canvas
+    (``polyline``, what :func:`compose_sequence` gives, for drawing its shadow), and the bound below
+    which it is provably among the exact best (see the module docstring)."""
+
+    segments: list[Segment]
+    distance: float
+    polyline: np.ndarray
+    bound: float  # metres: no sequence using a window outside the parts' candidates costs less
+
+    @property
+    def exact(self) -> bool:
+        """Whether no sequence outside the parts' candidates can be cheaper: then this is the exact k best."""
+        return bool(self.distance <= self.bound)
+
+    def to_json(self) -> dict:
+        """The CLI's and the server's form; with ``"limbs": {}`` it is a design ``compose`` takes."""
+        return {"segments": [s.to_json() for s in self.segments], "distance": self.distance,
+                "polyline": self.polyline.tolist(), "bound": self.bound if math.isfinite(self.bound) else None,
+                "exact": self.exact}
+
+
+def query_sequence(db, points_px: np.ndarray, camera: Camera, k: int = 5, partial: bool = False,
+                   candidates: int = CANDIDATES) -> list[SequenceMatch]:
+    """The ``k`` best sequences of clip segments for a stroke on the ground, best first.
+
+    ``points_px (M, 2)`` canvas pixels drawn under ``camera``; ``partial``
+    (a stroke still being drawn) changes only the one-part case, which is
+    the plain global query's partial match.
+
+    >>> query_sequence(db, stroke, camera, k=5)[0].to_json()["segments"][0]  # doctest: +SKIP
+    {'clip': '16_15', 'start': 0, 'stop': 88, 'placement': {'translation': [...], 'yaw': 0.12}}
+    """
+    _check_k(k)
+    stroke_px = clean_stroke(points_px)
+    ground = camera.unproject_to_ground(stroke_px)
+    if np.abs(ground[0]).max() > WORLD:
+        raise StrokeError(f"the stroke starts at x = {ground[0, 0]:.0f} m, z = {ground[0, 2]:.0f} m on the "
+                          f"ground, beyond the {WORLD:.0f} m around the origin where characters can be placed")
+    path = ground[:, [0, 2]]
+    n = max(1, math.ceil(path_length(path) / PART))
+    if n == 1:
+        return [_whole_window(db, m) for m in query_global(db, points_px, camera, "ground", k, partial)]
+    options = [_part_options(db, part, candidates) for part in _parts(path, n)]
+    ranked, bound = _k_best(db, options, k)
+    return _sequence_matches(db, options, ranked, bound, camera)
+
+
+@dataclass(frozen=True)
+class _Option:
+    """One window for one part: where it starts, where its best beginning ends, how it is placed."""
+
+    window: int
+    stop: int  # frames into the window, exclusive
+    distance: float
+    translation: tuple[float, float]
+    yaw: float
+
+
+def _parts(path: np.ndarray, n: int) -> list[np.ndarray]:
+    """``path (M, 2)`` cut by arc length into ``n`` equal parts, each resampled to ``N_SAMPLES`` points."""
+    dense = resample(path, n * (N_SAMPLES - 1) + 1)
+    return [resample(dense[i * (N_SAMPLES - 1):(i + 1) * (N_SAMPLES - 1) + 1], N_SAMPLES) for i in range(n)]
+
+
+def _part_options(db, part: np.ndarray, candidates: int) -> list[_Option]:
+    """The ``candidates`` best windows for one part, each matched to its best beginning."""
+    index = ground_candidates(db)
+    query = ground_query(part, True, True)
+    found, distances = _search(index, False, query, part, candidates, True)
+    options = []
+    for w, distance, arcs in zip(found.tolist(), distances.tolist(), _frame_arcs(db, found)):
+        row = index.row_of[w]
+        _, j = best_prefix(part, candidate_curve(index.points, row, False, query, N_SAMPLES))
+        # Sample j of N_SAMPLES lies j / (N - 1) of the way along the window's path.
+        stop = int(np.searchsorted(arcs, arcs[-1] * j / (N_SAMPLES - 1), side="left")) + 1
+        options.append(_Option(w, min(max(SHORTEST, stop), len(arcs)), distance,
+                               (float(part[0, 0]), float(part[0, 1])), ground_yaw(index.points[row], query)))
+    return options
+
+
+def _frame_arcs(db, windows: np.ndarray) -> list[np.ndarray]:
+    """Per window, the cumulative ground arc length of its centre of mass at each frame."""
+    rows = np.array([_row(db, w) for w in windows.tolist()], np.int64)[:, None] + np.arange(db.window_length)
+    steps = np.linalg.norm(np.diff(np.asarray(db.com[rows], float)[..., [0, 2]], axis=1), axis=2)
+    return [np.concatenate([[0.0], np.cumsum(s)]) for s in steps]
+
+
+def transition_costs(db, previous: list[_Option], following: list[_Option]) -> np.ndarray:
+    """Metres ``(len(previous), len(following))``: for each pair, the RMS difference between the pose
+    ending the first and the pose starting the second (end effectors relative to the centre of mass in
+    the body frame, their velocities and the centre of mass's in the body frame, velocities as offsets
+    over ``VELOCITY_TIME``), plus how far, placed, the second starts from where the first would be one
+    frame later, on the ground and in heading (``HEADING_METRES`` a radian)."""
+    last = np.array([_row(db, o.window) + o.stop - 1 for o in previous])
+    first = np.array([_row(db, o.window) for o in following])
+    ends, starts = _features(db, last, -1), _features(db, first, 1)
+    pose = np.sqrt(np.mean((ends[:, None] - starts[None]) ** 2, axis=2))
+    (end, end_heading), (start, start_heading) = _placed(db, previous, last, 1), _placed(db, following, first, 0)
+    gap = np.linalg.norm(end[:, None] - start[None], axis=2)
+    turn = np.abs((end_heading[:, None] - start_heading[None] + np.pi) % (2 * np.pi) - np.pi)
+    return pose + gap + HEADING_METRES * turn
+
+
+def _placed(db, options: list[_Option], rows: np.ndarray, ahead: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where each option places its frame ``rows`` centre of mass on the ground ``(n, 2)`` (``ahead``
+    frames on at its velocity), and the character's heading there ``(n,)``."""
+    first = np.array([_row(db, o.window) for o in options])
+    com = np.asarray(db.com[rows], float) - np.asarray(db.com[first], float)
+    com += ahead * (np.asarray(db.com[rows], float) - np.asarray(db.com[rows - ahead], float))
+    yaws = np.array([o.yaw for o in options])
+    turned = yaw_rotation(yaws).apply(com * [1.0, 0.0, 1.0])[:, [0, 2]]
+    return turned + np.array([o.translation for o in options]), np.asarray(db.heading[rows], float) + yaws
+
+
+def _features(db, rows: np.ndarray, side: int) -> np.ndarray:
+    """Pose and velocity at ``rows`` ``(n, 33)``, velocities from the neighbouring frame on ``side``
+    (the last frame of a segment looks back, the first forward; both stay inside the clip)."""
+    limbs = np.asarray(db.limbs[rows], float)
+    step = (np.asarray(db.limbs[rows + side], float) - limbs) * side
+    unturn = yaw_rotation(-np.asarray(db.heading[rows], float))
+    com_step = unturn.apply((np.asarray(db.com[rows + side], float) - np.asarray(db.com[rows], float)) * side)
+    scale = db.fps * VELOCITY_TIME
+    return np.hstack([limbs.reshape(len(rows), -1), scale * step.reshape(len(rows), -1), scale * com_step])
+
+
+def _k_best(db, options: list[list[_Option]], k: int) -> tuple[list[tuple[float, list[int]]], float]:
+    """The ``k`` cheapest choices of one option per part (cost, option per part), and the bound below
+    which they are exact (module docstring)."""
+    # best[c] holds up to k (cost, choices) ending with option c of the current part.
+    best = [[(o.distance, [c])] for c, o in enumerate(options[0])]
+    for i in range(1, len(options)):
+        joints = transition_costs(db, options[i - 1], options[i])
+        step = []
+        for c, o in enumerate(options[i]):
+            here = [(cost + joints[p, c] + o.distance, choice + [c]) for p in range(len(options[i - 1]))
+                    for cost, choice in best[p]]
+            here.sort(key=lambda item: (item[0], item[1]))
+            step.append(here[:k])
+        best = step
+    ranked = sorted((item for paths in best for item in paths), key=lambda item: (item[0], item[1]))[:k]
+    firsts = [part[0].distance for part in options]
+    bound = min((part[-1].distance + sum(firsts) - firsts[i]) if len(part) else np.inf
+                for i, part in enumerate(options))
+    return ranked, float(bound)
+
+
+def _row(db, w: int) -> int:
+    """The per-frame row of window ``w``'s first frame."""
+    return db.clips[int(db.window_clip[w])].frame_offset + int(db.window_start[w])
+
+
+def _sequence_matches(db, options: list[list[_Option]], ranked, bound: float, camera: Camera) -> list[SequenceMatch]:
+    """The ranked choices as sequences, each segment placed as its part's match placed it, with their
+    shadows: the centre of mass of what :func:`compose_sequence` makes of them (shared beginnings
+    composed once: joining leaves what came before unchanged)."""
+    composed: dict[tuple, object] = {}
+    out = []
+    for cost, choice in ranked:
+        chosen = [options[i][c] for i, c in enumerate(choice)]
+        segments = [Segment(db.clips[int(db.window_clip[o.window])].id, int(db.window_start[o.window]),
+                            int(db.window_start[o.window]) + o.stop,
+                            {"translation": [o.translation[0], 0.0, o.translation[1]], "yaw": o.yaw})
+                    for o in chosen]
+        motion = None
+        for i in range(len(segments)):
+            key = tuple(choice[:i + 1])
+            if key not in composed:
+                composed[key] = compose_sequence(db, segments[i:i + 1], after=motion)
+            motion = composed[key]
+        profile = db.profiles[db.clips[int(db.window_clip[chosen[0].window])].skeleton]
+        pixels, in_front = camera.project(centre_of_mass(motion.global_positions(), profile) * [1.0, 0.0, 1.0])
+        out.append(SequenceMatch(segments, float(cost), np.clip(pixels[in_front], -FAR_PIXELS, FAR_PIXELS), bound))
+    return out
+
+
+def _whole_window(db, match) -> SequenceMatch:
+    """A global match as a one-segment sequence: its whole window, placed where the match says."""
+    segment = Segment(match.clip, match.start, match.start + db.window_length, match.placement)
+    return SequenceMatch([segment], match.distance, match.polyline, np.inf)
