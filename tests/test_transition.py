@@ -134,7 +134,8 @@ def test_centre_of_mass_and_heading_continuous(junctions):
         turns = np.abs(np.angle(np.exp(1j * np.diff(heading(world, profile)))))
         for values, unit in ((steps, "m"), (turns, "rad")):
             own = max(values[:j - 1].max(), values[j:].max())
-            assert values[j - 1:j + AROUND].max() <= 1.5 * own, f"{name}: {unit} {values[j - 1:j + AROUND].max()} > 1.5 × {own}"
+            around = values[j - 1:j + AROUND].max()
+            assert around <= 1.5 * own, f"{name}: {unit} {around} > 1.5 × {own}"
 
 
 def test_planted_feet_do_not_slide(junctions):
@@ -148,9 +149,9 @@ def test_planted_feet_do_not_slide(junctions):
 
 def test_blend_alone_lets_planted_feet_slide(junctions):
     """Without holding the feet the inertialized legs drag a planted foot along."""
-    worst = max(max(junction_slides(concatenated(a, inertialize(a, b, round(BLEND * a.fps))), profile,
-                                    a.n_frames, round(BLEND * a.fps)).values(), default=0.0)
-                for _, profile, a, b, _, _ in junctions)
+    frames = round(BLEND * 30)
+    blended = [(profile, a, concatenated(a, inertialize(a, b, frames))) for _, profile, a, b, _, _ in junctions]
+    worst = max(max(junction_slides(m, profile, a.n_frames, frames).values(), default=0.0) for profile, a, m in blended)
     assert worst > 0.02
 
 
@@ -165,10 +166,10 @@ def test_no_joint_turns_faster_than_inside_the_segments(junctions):
     for name, _, a, b, joined, _ in junctions:
         ratio, own = junction_speed_ratio(a, b, joined)
         # Every joint is below the fastest any joint turns inside the segments, and within a
-        # few per cent of its own fastest (see the report: what is left).
+        # few per cent of its own fastest (the decay may be forced to end within the segment).
         assert speeds(joined)[a.n_frames - 1:a.n_frames + AROUND].max() <= own.max() + 1e-9, name
         worst = int(np.argmax(ratio))
-        assert ratio[worst] <= 1.25, f"{name}: {a.skeleton.names[worst]} at {ratio[worst]:.2f}× its own top speed"
+        assert ratio[worst] <= 1.05, f"{name}: {a.skeleton.names[worst]} at {ratio[worst]:.2f}× its own top speed"
 
 
 def test_plain_concatenation_shows(junctions):
@@ -223,10 +224,12 @@ def test_leg_ik_reaches_and_keeps_the_foot(db):
     np.testing.assert_allclose(after[:, leg[2]], targets, atol=1e-9)
     same = np.abs(np.einsum("fd,fd->f", after_world[:, leg[2]], world[:, leg[2]]))
     np.testing.assert_allclose(same, 1.0, atol=1e-9)  # the foot turned not at all
-    np.testing.assert_array_equal(np.delete(solved, list(leg), axis=1), np.delete(motion.rotations, list(leg), axis=1))
+    others = [j for j in range(len(motion.skeleton)) if j not in leg]
+    np.testing.assert_array_equal(solved[:, others], motion.rotations[:, others])
     # Out of reach: the ankle goes as far as the straight leg allows, toward the target.
     far = positions[:, leg[0]] - 2 * towards
-    reached = forward_kinematics(parents, motion.translations, leg_ik(motion.rotations, positions, world, parents, leg, far))[0]
+    stretched = leg_ik(motion.rotations, positions, world, parents, leg, far)
+    reached = forward_kinematics(parents, motion.translations, stretched)[0]
     reach = np.linalg.norm(reached[:, leg[2]] - positions[:, leg[0]], axis=1)
     np.testing.assert_allclose(reach, thigh + shin, atol=2e-4)
     direction = (reached[:, leg[2]] - positions[:, leg[0]]) / reach[:, None]

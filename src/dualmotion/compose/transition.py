@@ -21,7 +21,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from dualmotion.compose.contacts import SIDES, foot_contacts, foot_joints
-from dualmotion.compose.inertialization import half_past, half_turn_past, inertialize, schedule, turns
+from dualmotion.compose.inertialization import decay, half_past, half_turn_past, inertialize, schedule, turns
 from dualmotion.compose.placement import place
 from dualmotion.compose.two_bone_ik import leg_ik
 from dualmotion.errors import CompositionError
@@ -33,6 +33,7 @@ from dualmotion.motion.profile import SkeletonProfile
 
 BLEND = 0.3  # seconds over which the pose offset decays
 RELEASE = 0.2  # seconds, at the least, over which a held foot is let go once it lifts
+REACH = 0.999  # of a held leg's length, at most, from hip to ankle: the knee stays bent
 
 
 def align(previous: Motion, following: Motion, profile: SkeletonProfile) -> dict:
@@ -57,7 +58,8 @@ def align(previous: Motion, following: Motion, profile: SkeletonProfile) -> dict
     """
     before, after = _tail(previous), following.window(0, min(following.n_frames, 3))
     points = [before.global_positions(), after.global_positions()]
-    planted = foot_contacts(points[0], profile, previous.fps)[-1] & foot_contacts(points[1], profile, following.fps)[0]
+    planted = [foot_contacts(p, profile, previous.fps) for p in points]
+    planted = planted[0][-1] & planted[1][0]
     ankles = [profile.joint(f"{name}_ankle") for name, down in zip(SIDES, planted) if down]
     anchor = [p[:, ankles].mean(axis=1) if ankles else centre_of_mass(p, profile) for p in points]
     yaw = [heading(forward_kinematics(m.skeleton.parents, m.translations, m.rotations)[1], profile)
@@ -71,10 +73,12 @@ def align(previous: Motion, following: Motion, profile: SkeletonProfile) -> dict
 def join(previous: Motion, following: Motion, profile: SkeletonProfile, blend: int | None = None) -> Motion:
     """``previous`` then ``following`` (already placed, e.g. by :func:`align`) as one motion.
 
-    ``following``'s first ``blend`` frames (default ``BLEND`` seconds) carry the decaying offset
-    from ``previous``'s pose; a foot planted in ``previous``'s last frame and in ``following``'s
-    first stays where ``previous`` planted it, moving only as ``following`` moves it, until
-    ``following`` lifts it. ``previous`` is unchanged. Both need the same joints and frame rate.
+    ``following``'s first frames carry the offset from ``previous``'s pose, decaying over
+    ``blend`` frames (default ``BLEND`` seconds) or longer for a joint that moves too fast then
+    (:func:`~dualmotion.compose.inertialization.inertialize`). A foot planted across the
+    junction stays where ``previous`` planted it until ``following`` lifts it, the body lowered
+    a little where the leg could not reach otherwise. ``previous`` is unchanged. Both need the
+    same joints and frame rate.
 
     >>> motion = join(walk, place(run, align(walk, run, profile)), profile)  # doctest: +SKIP
     >>> motion.n_frames == walk.n_frames + run.n_frames                     # doctest: +SKIP
@@ -109,12 +113,14 @@ def _hold_feet(previous: Motion, following: Motion, blended: Motion, profile: Sk
     """``blended`` with each foot planted across the junction kept where ``previous`` put it.
 
     Planted across the junction: on ``previous``'s last frame and ``following``'s first, read on
-    the two placed one after the other (speeds across the junction), with ``following`` as it is
-    or as blended. While either keeps it down, two-bone IK moves the foot (ankle position, foot orientation) from where
-    ``previous`` left it as ``following`` moves its own (a heel rolling up, a few millimetres of
-    slip), so the foot neither slides nor turns with the blend. When it lifts, what the IK
-    changed in the leg's rotations is an offset like any other and decays as inertialization
-    does (:func:`~dualmotion.compose.inertialization.schedule`: no faster than the leg moves).
+    the two placed one after the other (speeds across the junction), with ``following`` as it
+    is or as blended. While either keeps it down, two-bone IK moves the foot (ankle position,
+    foot orientation) from where ``previous`` left it as ``following`` moves its own (a heel
+    rolling up), less the slip of its contact over the ground, so the foot neither slides nor
+    turns with the blend. Where the blended hip is too far for the leg to reach, the body is
+    lowered (:func:`_drop`). When the foot lifts, what the IK changed in the leg's rotations is
+    an offset like any other and decays as inertialization does
+    (:func:`~dualmotion.compose.inertialization.schedule`: no faster than the leg moves).
     """
     parents = following.skeleton.parents
     tail = _tail(previous)
@@ -124,26 +130,52 @@ def _hold_feet(previous: Motion, following: Motion, blended: Motion, profile: Sk
     planted = foot_contacts(np.concatenate([last, raw]), profile, following.fps)[len(last) - 1:]
     planted |= foot_contacts(np.concatenate([last, mixed]), profile, following.fps)[len(last) - 1:]
     release = max(round(RELEASE * following.fps), 1)
-    rotations = blended.rotations.copy()
+    holds = []
     for side, name in enumerate(SIDES):
         if not planted[:2, side].all():
             continue
-        leg = [profile.joint(f"{name}_{role}") for role in ("hip", "knee", "ankle")]
-        ankle = leg[2]
+        leg = tuple(profile.joint(f"{name}_{role}") for role in ("hip", "knee", "ankle"))
         lift = int(np.argmin(planted[1:, side])) if not planted[1:, side].all() else len(raw)
-        positions, now = forward_kinematics(parents, blended.translations[:lift], rotations[:lift])
-        targets = raw[:lift, ankle] + (half_past(last[::-1, ankle]) - half_past(raw[:, ankle]))
+        targets = raw[:lift, leg[2]] + (half_past(last[::-1, leg[2]]) - half_past(raw[:, leg[2]]))
         targets -= _slip(raw[:lift, foot_joints(profile, name)])
-        step = half_turn_past(world[:, ankle]).inv() * half_turn_past(last_world[::-1, ankle])
-        foot = Rotation.from_quat(world[:lift, ankle]) * step
-        rotations[:lift] = leg_ik(rotations[:lift], positions, now, parents, tuple(leg), targets, foot.as_quat())
+        step = half_turn_past(world[:, leg[2]]).inv() * half_turn_past(last_world[::-1, leg[2]])
+        holds.append((leg, lift, targets, (Rotation.from_quat(world[:lift, leg[2]]) * step).as_quat()))
+    if not holds:
+        return blended
+    translations = blended.translations.copy()
+    translations[:, 0, 1] -= _drop(mixed, holds, release)
+    positions, now = forward_kinematics(parents, translations, blended.rotations)
+    rotations = blended.rotations.copy()
+    for leg, lift, targets, foot in holds:
+        rotations[:lift] = leg_ik(rotations[:lift], positions[:lift], now[:lift], parents, leg, targets, foot)
         if lift == len(raw):
             continue
+        leg = list(leg)
         held, free = (Rotation.from_quat(r[lift - 1:, leg]) for r in (rotations, blended.rotations))
         correction = (held[0] * free[0].inv()).as_rotvec()
-        share = schedule(correction, turns(rotations[:lift, leg]), turns(blended.rotations[lift - 1:, leg]), release)
+        before, steps = turns(rotations[:lift, leg]), turns(blended.rotations[lift - 1:, leg])
+        share = schedule(correction, before, steps, release)
         rotations[lift:, leg] = (Rotation.from_rotvec(share[1:, :, None] * correction) * free[1:]).as_quat()
-    return Motion(blended.skeleton, blended.fps, blended.translations, rotations, blended.name)
+    return Motion(blended.skeleton, blended.fps, translations, rotations, blended.name)
+
+
+def _drop(positions: np.ndarray, holds: list, release: int) -> np.ndarray:
+    """How far ``(F,)`` to lower the body so each held leg reaches its targets with its knee bent
+    (``REACH`` of its length at most); after a leg lifts, what it needed decays over ``release``.
+
+    A hip ``dx`` from its target on the ground and ``dy`` above it is within ``R`` of it once
+    lowered by ``dy - sqrt(R² - dx²)``.
+    """
+    drop = np.zeros(len(positions))
+    for (hip, knee, ankle), lift, targets, _ in holds:
+        p = positions[:lift]
+        reach = REACH * sum(np.linalg.norm(p[:, b] - p[:, a], axis=1) for a, b in ((hip, knee), (knee, ankle)))
+        apart = p[:, hip] - targets
+        ground = np.minimum(np.linalg.norm(apart[:, [0, 2]], axis=1), reach)
+        need = np.maximum(apart[:, 1] - np.sqrt(reach ** 2 - ground ** 2), 0.0)
+        after = need[-1] * decay(np.arange(1, len(drop) - lift + 1), release)
+        drop = np.maximum(drop, np.concatenate([need, after]))
+    return drop
 
 
 def _slip(feet: np.ndarray) -> np.ndarray:
