@@ -11,7 +11,7 @@ from scipy.spatial.transform import Rotation
 
 from dualmotion.cli import main
 from dualmotion.compose.sequence import compose_sequence, read_design
-from dualmotion.database.floor import foot_joints
+from dualmotion.compose.transition import BLEND
 from dualmotion.errors import CompositionError
 from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke
 from dualmotion.io import read_bvh
@@ -22,6 +22,7 @@ from dualmotion.retrieval.frechet import frechet
 from dualmotion.server import create_app
 from dualmotion.sketch import Orbit
 from dualmotion.sketch.stroke import resample
+from test_transition import junction_slides
 
 
 def route() -> np.ndarray:
@@ -74,17 +75,6 @@ def test_a_long_route_becomes_a_sequence_that_follows_it(db, best, camera):
     np.testing.assert_allclose(matches[0].polyline, camera.project(com[:, [0, 0, 1]] * [1, 0, 1])[0], atol=1e-6)
 
 
-def foot_paths(motion, profile) -> np.ndarray:
-    """``(F, 2, 3)`` lowest foot joint of each foot."""
-    positions = motion.global_positions()
-    feet = []
-    for ankle in (profile.left_ankle, profile.right_ankle):
-        joints = motion.skeleton.descendants(ankle)
-        lowest = np.argmin(positions[:, joints, 1], axis=1)
-        feet.append(positions[np.arange(len(positions)), np.array(joints)[lowest]])
-    return np.stack(feet, axis=1)
-
-
 def angular_speed(motion) -> np.ndarray:
     """Degrees per frame of every joint's local rotation, ``(F - 1, J)``."""
     q = Rotation.from_quat(motion.rotations[:-1].reshape(-1, 4)).inv() * Rotation.from_quat(
@@ -93,26 +83,19 @@ def angular_speed(motion) -> np.ndarray:
 
 
 def test_junctions_keep_planted_feet_and_joint_speeds(db, best):
-    for match in best[1][:3]:
+    held = 0
+    for match in best[1]:
         motion = motion_of(db, match)
-        first = next(c for c in db.clips if c.id == match.segments[0].clip)
-        profile = db.profiles[first.skeleton]
-        # The fastest every joint turns inside the segments themselves.
+        profile = db.profiles[next(c for c in db.clips if c.id == match.segments[0].clip).skeleton]
+        # The fastest any joint turns inside the segments themselves.
         inside = max(angular_speed(compose_sequence(db, [s])).max() for s in match.segments)
         speeds = angular_speed(motion)
-        feet = foot_paths(motion, profile)
         for j in junctions(match):
-            around = slice(max(0, j - 5), min(motion.n_frames - 1, j + 10))
-            assert speeds[around].max() <= inside + 1e-6
-            for f in range(2):
-                # A foot planted across the junction (low and nearly still) slides less than 2 cm.
-                low = feet[around, f, 1] < 0.04
-                near = np.flatnonzero(low) + around.start
-                if len(near) >= 2 and (near[0] <= j <= near[-1]):
-                    run = feet[near[0]:near[-1] + 1, f][:, [0, 2]]
-                    planted = np.linalg.norm(np.diff(run, axis=0), axis=1) < 0.01
-                    if planted.all():
-                        assert np.linalg.norm(run - run[0], axis=1).max() < 0.02
+            assert speeds[max(0, j - 5):j + 15].max() <= inside
+            slides = junction_slides(motion, profile, j, round(BLEND * motion.fps))
+            assert all(s < 0.02 for s in slides.values()), slides
+            held += len(slides)
+    assert held >= 3  # planted feet were there to hold
 
 
 def test_no_sequence_outside_the_candidates_costs_less_than_the_bound(db, camera):

@@ -6,13 +6,16 @@ centre of mass starting above the origin) and placed by its placement
 (:func:`~dualmotion.compose.placement.place`). Every segment moves the
 first one's skeleton: a clip of another subject of the same rig gives its
 local rotations, and its root's path scaled by the ratio of the two legs'
-lengths, so the feet keep their stride. :func:`chain` places each segment
-to continue the one before (:func:`~dualmotion.compose.transition.align`);
-:func:`compose_sequence` joins them so the junctions do not show
-(:func:`~dualmotion.compose.transition.join`).
+lengths, so the feet keep their stride. :func:`extend` places a segment
+to continue a motion (:func:`~dualmotion.compose.transition.align`) and
+joins it on so the junction does not show
+(:func:`~dualmotion.compose.transition.join`); :func:`compose_sequence`
+joins segments placed already, as a design gives them.
 
->>> segments = chain(db, [(c1, 0, 80), (c2, 30, 120)], {"translation": [0, 0, 0], "yaw": 0.0})  # doctest: +SKIP
->>> motion = compose_sequence(db, segments)                                                      # doctest: +SKIP
+>>> first, motion = extend(db, None, (c1, 0, 80), {"translation": [0, 0, 0], "yaw": 0.0})  # doctest: +SKIP
+>>> second, motion = extend(db, motion, (c2, 30, 120), {"translation": [0, 0, 0], "yaw": 0.2})  # doctest: +SKIP
+>>> compose_sequence(db, [first, second]).n_frames == motion.n_frames                      # doctest: +SKIP
+True
 """
 
 from __future__ import annotations
@@ -74,40 +77,41 @@ def read_design(data, where: str) -> list[Segment]:
     return segments
 
 
-def chain(db, pieces: Sequence[tuple[int, int, int]], placement: Mapping) -> list[Segment]:
-    """Segments of ``pieces`` (clip index, start, stop): the first placed by ``placement``, each other
-    placed to continue the one before it.
+def extend(db, motion: Motion | None, piece: tuple[int, int, int], placement: Mapping) -> tuple[Segment, Motion]:
+    """Frames ``start:stop`` of clip ``c`` (``piece``), turned by ``placement``'s yaw, and joined onto
+    ``motion``, where it leaves off (:func:`~dualmotion.compose.transition.align`: its planted foot, or
+    its centre of mass, a frame on); the first segment (``motion`` None) stands at ``placement``'s
+    translation. Returns the segment as placed and the motion it makes.
 
-    >>> chain(db, [(3, 0, 80), (7, 10, 90)], {"translation": [1.0, 0.0, 2.0], "yaw": 0.5})[1].placement  # doctest: +SKIP
+    >>> segment, motion = extend(db, None, (3, 0, 80), {"translation": [1.0, 0.0, 2.0], "yaw": 0.5})  # doctest: +SKIP
+    >>> segment, motion = extend(db, motion, (7, 10, 90), {"translation": [0, 0, 0], "yaw": 0.4})    # doctest: +SKIP
     """
-    profile = _profile(db, pieces[0][0])
-    segments, previous = [], None
-    for c, start, stop in pieces:
-        motion = _segment(db, c, start, stop, profile)
-        if previous is not None:
-            placement = align(previous, motion, profile)
-        previous = place(motion, placement)
-        segments.append(Segment(db.clips[c].id, start, stop, dict(placement)))
-    return segments
+    c, start, stop = piece
+    profile = _profile(db, c) if motion is None else _profile_of(db, motion)
+    following = _segment(db, c, start, stop, profile)
+    if motion is not None:
+        placement = align(motion, following, profile, yaw=float(placement["yaw"]))
+    segment = Segment(db.clips[c].id, start, stop, dict(placement))
+    placed = place(following, placement)
+    return segment, placed if motion is None else join(motion, placed, profile)
 
 
-def compose_sequence(db, segments: Sequence[Segment], after: Motion | None = None) -> Motion:
-    """The segments as one motion on the first segment's skeleton (or ``after``'s), each placed by its
-    placement and joined to the one before; ``after`` a sequence already composed that they continue.
+def compose_sequence(db, segments: Sequence[Segment]) -> Motion:
+    """The segments as one motion on the first segment's skeleton, each placed by its placement and
+    joined to the one before.
 
     >>> compose_sequence(db, [Segment("16_15", 0, 80, IDENTITY), Segment("09_12", 10, 95, later)])  # doctest: +SKIP
     """
     if not segments:
         raise CompositionError("a sequence needs at least one segment")
     clips = [_clip_index(db, s) for s in segments]
-    profile = _profile(db, clips[0]) if after is None else _profile_of(db, after)
-    motion = after
+    profile = _profile(db, clips[0])
+    motion = None
     for c, segment in zip(clips, segments):
         parse_placement(segment.placement)
         placed = place(_segment(db, c, segment.start, segment.stop, profile), segment.placement)
         motion = placed if motion is None else join(motion, placed, profile)
-    names = " + ".join(f"{s.clip}[{s.start}:{s.stop}]" for s in segments)
-    motion.name = names if after is None else f"{after.name} + {names}"
+    motion.name = " + ".join(f"{s.clip}[{s.start}:{s.stop}]" for s in segments)
     return motion
 
 

@@ -36,11 +36,13 @@ RELEASE = 0.2  # seconds, at the least, over which a held foot is let go once it
 REACH = 0.999  # of a held leg's length, at most, from hip to ankle: the knee stays bent
 
 
-def align(previous: Motion, following: Motion, profile: SkeletonProfile) -> dict:
+def align(previous: Motion, following: Motion, profile: SkeletonProfile, yaw: float | None = None) -> dict:
     """The placement (as :func:`~dualmotion.compose.placement.place` takes it) that makes ``following``'s
     first frame continue ``previous``'s last on the ground.
 
-    Turned by the placement, ``following`` starts with the heading ``previous`` ends with. Its first
+    Turned by the placement (by ``yaw`` if given: a turn the caller chose, say to follow a stroke;
+    the rest of the heading jump is then :func:`join`'s to blend), ``following`` starts with the
+    heading ``previous`` ends with. Its first
     frame stands where ``previous``'s last would be one frame later at its last ground velocity, so
     the character neither stops nor jumps: measured on the feet planted in both (the mean of
     their ankles), else on the centre of mass. ``following`` may be placed anywhere (normalised,
@@ -62,9 +64,9 @@ def align(previous: Motion, following: Motion, profile: SkeletonProfile) -> dict
     planted = planted[0][-1] & planted[1][0]
     ankles = [profile.joint(f"{name}_ankle") for name, down in zip(SIDES, planted) if down]
     anchor = [p[:, ankles].mean(axis=1) if ankles else centre_of_mass(p, profile) for p in points]
-    yaw = [heading(forward_kinematics(m.skeleton.parents, m.translations, m.rotations)[1], profile)
-           for m in (before, after)]
-    turn = float(yaw[0][-1] - yaw[1][0])
+    headings = [heading(forward_kinematics(m.skeleton.parents, m.translations, m.rotations)[1], profile)
+                for m in (before, after)]
+    turn = float(headings[0][-1] - headings[1][0]) if yaw is None else float(yaw)
     turn = (turn + np.pi) % (2 * np.pi) - np.pi
     translation = _extrapolate(anchor[0]) - yaw_rotation(turn).apply(anchor[1][0])
     return {"translation": [float(translation[0]), 0.0, float(translation[2])], "yaw": turn}

@@ -5,8 +5,9 @@ length into ``n`` equal parts of at most ``PART`` metres. Each part is
 matched like a ground-space global query with a partial stroke: every
 window turned to the part's direction and placed at its start, and the
 part matched to the window's best beginning, which is where the segment
-stops. A sequence takes one segment per part, each placed as its part's
-match placed it (so the sequence follows the stroke, with no drift); its
+stops. A sequence takes one segment per part, each turned as its part's
+match turned it (so the sequence follows the stroke's directions) and
+standing where the one before leaves off; its
 cost is the sum of its segments' Fréchet distances to their parts (metres)
 plus, at each junction, a transition cost: how far apart the two poses are,
 as motion matching measures it (the end effectors relative to the centre
@@ -42,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dualmotion.compose.sequence import Segment, compose_sequence
+from dualmotion.compose.sequence import Segment, extend
 from dualmotion.errors import StrokeError
 from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.motion.mass import centre_of_mass
@@ -214,24 +215,25 @@ def _row(db, w: int) -> int:
 
 
 def _sequence_matches(db, options: list[list[_Option]], ranked, bound: float, camera: Camera) -> list[SequenceMatch]:
-    """The ranked choices as sequences, each segment placed as its part's match placed it, with their
-    shadows: the centre of mass of what :func:`compose_sequence` makes of them (shared beginnings
-    composed once: joining leaves what came before unchanged)."""
-    composed: dict[tuple, object] = {}
+    """The ranked choices as sequences, each segment turned as its part's match turned it and joined
+    where the one before leaves off (:func:`~dualmotion.compose.sequence.extend`), with their
+    shadows: the centre of mass of the motion they make (shared beginnings made once: joining
+    leaves what came before unchanged)."""
+    made: dict[tuple, tuple[Segment, object]] = {}
     out = []
     for cost, choice in ranked:
-        chosen = [options[i][c] for i, c in enumerate(choice)]
-        segments = [Segment(db.clips[int(db.window_clip[o.window])].id, int(db.window_start[o.window]),
-                            int(db.window_start[o.window]) + o.stop,
-                            {"translation": [o.translation[0], 0.0, o.translation[1]], "yaw": o.yaw})
-                    for o in chosen]
-        motion = None
-        for i in range(len(segments)):
+        segments, motion = [], None
+        for i, c in enumerate(choice):
             key = tuple(choice[:i + 1])
-            if key not in composed:
-                composed[key] = compose_sequence(db, segments[i:i + 1], after=motion)
-            motion = composed[key]
-        profile = db.profiles[db.clips[int(db.window_clip[chosen[0].window])].skeleton]
+            if key not in made:
+                o = options[i][c]
+                start = int(db.window_start[o.window])
+                piece = (int(db.window_clip[o.window]), start, start + o.stop)
+                made[key] = extend(db, motion, piece, {"translation": [o.translation[0], 0.0, o.translation[1]],
+                                                       "yaw": o.yaw})
+            segment, motion = made[key]
+            segments.append(segment)
+        profile = db.profiles[db.clips[int(db.window_clip[options[0][choice[0]].window])].skeleton]
         pixels, in_front = camera.project(centre_of_mass(motion.global_positions(), profile) * [1.0, 0.0, 1.0])
         out.append(SequenceMatch(segments, float(cost), np.clip(pixels[in_front], -FAR_PIXELS, FAR_PIXELS), bound))
     return out
