@@ -133,3 +133,25 @@ def wave_stroke(camera: dict) -> list:
     t = np.linspace(0, 1, 40)
     body = np.c_[0.3 + 0.15 * np.sin(6 * np.pi * t), 0.1 + 0.6 * np.minimum(1, 3 * t), 0.2 + 0 * t]
     return densify(project(camera, body))
+
+
+# three's BVHLoader on BVH text, played by an AnimationMixer: every bone's world position
+# (end sites left out) on each frame: page.evaluate(THREE_POSES, [text, frames, 1 / fps]).
+THREE_POSES = """async ([text, frames, frameTime]) => {
+    const THREE = await import('three');
+    const { BVHLoader } = await import('/vendor/three/examples/jsm/loaders/BVHLoader.js');
+    const { skeleton, clip } = new BVHLoader().parse(text);
+    const root = skeleton.bones[0];
+    const mixer = new THREE.AnimationMixer(root);
+    const action = mixer.clipAction(clip);
+    action.setLoop(THREE.LoopOnce, 1);
+    action.clampWhenFinished = true;
+    action.play();
+    const joints = skeleton.bones.filter((b) => b.name !== 'ENDSITE');
+    const poses = frames.map((f) => {
+        mixer.setTime(f * frameTime);
+        root.updateMatrixWorld(true);
+        return joints.map((b) => b.getWorldPosition(new THREE.Vector3()).toArray());
+    });
+    return { names: joints.map((b) => b.name), poses };
+}"""

@@ -12,30 +12,8 @@ from __future__ import annotations
 import numpy as np
 from test_compat_blender_sequence import SECONDS, long_camera, long_stroke, spread_frames
 
-from driver import DESKTOP, open_app
+from driver import DESKTOP, THREE_POSES, open_app
 from dualmotion.io import parse_bvh
-
-# three's BVHLoader on BVH text, played by an AnimationMixer: every bone's world position
-# (end sites left out) on each frame, as test_two_stage's BVHLoader test reads them.
-THREE_POSES = """async ([text, frames, frameTime]) => {
-    const THREE = await import('three');
-    const { BVHLoader } = await import('/vendor/three/examples/jsm/loaders/BVHLoader.js');
-    const { skeleton, clip } = new BVHLoader().parse(text);
-    const root = skeleton.bones[0];
-    const mixer = new THREE.AnimationMixer(root);
-    const action = mixer.clipAction(clip);
-    action.setLoop(THREE.LoopOnce, 1);
-    action.clampWhenFinished = true;
-    action.play();
-    const joints = skeleton.bones.filter((b) => b.name !== 'ENDSITE');
-    const poses = frames.map((f) => {
-        mixer.setTime(f * frameTime);
-        root.updateMatrixWorld(true);
-        return joints.map((b) => b.getWorldPosition(new THREE.Vector3()).toArray());
-    });
-    return { names: joints.map((b) => b.name), poses };
-}"""
-
 
 def test_three_bvhloader_reads_a_thirty_second_sequence_export_with_the_same_joints(browser, server):
     camera = long_camera()

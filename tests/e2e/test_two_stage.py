@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from driver import (DESKTOP, canvas_origin, click_canvas, densify, distance_to, lonely_point, mouse_stroke, open_app,
-                    path_stroke, project, state, wait_for, wait_idle, wave_stroke)
+from driver import (DESKTOP, THREE_POSES, canvas_origin, click_canvas, densify, distance_to, lonely_point,
+                    mouse_stroke, open_app, path_stroke, project, state, wait_for, wait_idle, wave_stroke)
 from dualmotion.io import parse_bvh
 from dualmotion.motion.profile import detect_profile
 
@@ -150,24 +150,7 @@ def test_three_bvhloader_reads_the_export_with_the_same_joint_positions(session)
     page, facts = session
     ours = parse_bvh(facts["bvh"])
     frames = [0, 41, 99]
-    theirs = page.evaluate("""async ([text, frames, frameTime]) => {
-        const THREE = await import('three');
-        const { BVHLoader } = await import('/vendor/three/examples/jsm/loaders/BVHLoader.js');
-        const { skeleton, clip } = new BVHLoader().parse(text);
-        const root = skeleton.bones[0];
-        const mixer = new THREE.AnimationMixer(root);
-        const action = mixer.clipAction(clip);
-        action.setLoop(THREE.LoopOnce, 1);
-        action.clampWhenFinished = true;
-        action.play();
-        const joints = skeleton.bones.filter((b) => b.name !== 'ENDSITE');
-        const poses = frames.map((f) => {
-            mixer.setTime(f * frameTime);
-            root.updateMatrixWorld(true);
-            return joints.map((b) => b.getWorldPosition(new THREE.Vector3()).toArray());
-        });
-        return { names: joints.map((b) => b.name), poses };
-    }""", [facts["bvh"], frames, 1 / ours.fps])
+    theirs = page.evaluate(THREE_POSES, [facts["bvh"], frames, 1 / ours.fps])
     assert theirs["names"] == list(ours.skeleton.names)
     # BVHLoader takes the numbers as written, and we write metres: no unit conversion on either side.
     assert np.allclose(np.asarray(theirs["poses"]), ours.global_positions()[frames], atol=1e-4)
