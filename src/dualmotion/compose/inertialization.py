@@ -108,11 +108,17 @@ def schedule(offset: np.ndarray, before: np.ndarray, steps: np.ndarray, length: 
 
 
 def turns(rotations: np.ndarray) -> np.ndarray:
-    """How far each joint turns from one frame to the next, radians ``(F - 1, J)``."""
+    """How far each joint turns from one frame to the next, radians ``(F - 1, J)``: the angle of
+    ``q[f + 1] q[f]^-1``, ``2 atan2(|v|, |w|)`` as scipy measures it, from unit quaternions
+    ``(x, y, z, w)`` without building Rotation objects (this runs for every joint at every join)."""
     if len(rotations) < 2:
         return np.zeros((0, rotations.shape[1]))
-    r = Rotation.from_quat(rotations)
-    return (r[1:] * r[:-1].inv()).magnitude()
+    q = rotations / np.linalg.norm(rotations, axis=-1, keepdims=True)
+    a, b = q[:-1], q[1:]
+    # Vector and scalar parts of b * conj(a).
+    v = a[..., 3:] * b[..., :3] - b[..., 3:] * a[..., :3] - np.cross(b[..., :3], a[..., :3])
+    w = np.sum(a * b, axis=-1)
+    return 2 * np.arctan2(np.linalg.norm(v, axis=-1), np.abs(w))
 
 
 def half_past(frames: np.ndarray) -> np.ndarray:
