@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import logging
 import socket
+import threading
 import webbrowser
 from pathlib import Path
 
@@ -53,10 +54,14 @@ def serve(args: argparse.Namespace) -> int:
     from dualmotion.database import open_database
     from dualmotion.server.app import create_app
     from dualmotion.server.designs import default_path
+    from dualmotion.server.warm_up import warm_up
 
     # The design store reports a file it had to move aside through logging.
     logging.basicConfig(format="dualmotion: %(message)s", level=logging.INFO)
-    app = create_app(open_database(args.db), args.designs or default_path())
+    db = open_database(args.db)
+    app = create_app(db, args.designs or default_path())
+    # The first strokes need indexes built on first use: build them while nobody waits.
+    threading.Thread(target=warm_up, args=(db,), name="warm-up", daemon=True).start()
     sock = listen(args.host, args.port)
     address = url(sock)
     # Printed once the socket listens: connections made from now on are answered.
