@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dualmotion.database import LIMBS, Database
-from dualmotion.retrieval import grafted, index
+from dualmotion.retrieval import index, kept
 from dualmotion.server.warm_up import warm_up
 
 
@@ -12,5 +12,5 @@ def test_warm_up_builds_every_index_a_first_query_reads():
     assert db not in index._kept
     warm_up(db)
     assert {"global", "ground", *LIMBS} <= set(index._kept[db])
-    frames = grafted._kept[db]["frames"]
+    frames = kept._kept[db]["chain frames"]
     assert {limb for limb, _ in frames} == set(LIMBS)
