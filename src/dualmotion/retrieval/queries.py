@@ -123,19 +123,17 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
     >>> query_one_stage_limb(db, "left_foot", points, camera, design=design)        # doctest: +SKIP
     """
     _check_k(k)
-    if design is not None:
-        placement = design.placement
+    if design is None and placement is None:
+        raise CompositionError("a one-stage limb query needs the body's placement, or a design")
+    translation, yaw = parse_placement(placement if design is None else design.placement)
+    if design is not None:  # the candidates are placed already, as compose places the design
         paths = grafted_candidates(db, design, limb, frame="world").candidates
         matrix = camera.view_projection
-    elif placement is None:
-        raise CompositionError("a one-stage limb query needs the body's placement, or a design")
     else:
-        translation, yaw = parse_placement(placement)
-        matrix = camera.view_projection @ placement_matrix(translation, yaw_rotation(yaw).as_matrix())
         paths = world_limb_candidates(db, limb)
+        matrix = camera.view_projection @ placement_matrix(translation, yaw_rotation(yaw).as_matrix())
     found, distances = _search(paths, True, projection_query(matrix, camera),
                                resample(clean_stroke(points_px), N_SAMPLES), k, partial)
-    translation, yaw = parse_placement(placement)
     placed = {"translation": [float(v) for v in translation], "yaw": yaw}
     return _matches(db, found, distances, _polylines(paths, found, matrix, camera), [placed] * len(found))
 
