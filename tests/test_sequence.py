@@ -145,6 +145,15 @@ def test_the_cli_prints_sequences_and_composes_one_as_a_design(db, best, camera,
     assert "one of them" in capsys.readouterr().err
 
 
+def test_a_stroke_longer_than_a_minute_of_running_is_refused(db):
+    from dualmotion.errors import StrokeError
+    from dualmotion.sketch import Camera
+
+    camera = Camera.look_at([0, 400, 1], [0, 0, 0], [0, 1, 0], 60, 1280, 800)  # half a kilometre across
+    with pytest.raises(StrokeError, match="at most 200 m"):
+        seq.query_sequence(db, [[100, 400], [1200, 400]], camera)
+
+
 def test_bad_sequence_designs_are_refused_naming_what_is_wrong():
     for bad, words in (({}, "at least one segment"), ({"segments": []}, "at least one segment"),
                        ({"segments": [{"clip": "16_15", "start": 0}]}, "segment 0 must have"),

@@ -55,6 +55,7 @@ from dualmotion.sketch.camera import Camera
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
 
 PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's window covers about that
+MAX_PARTS = 50  # a design is at most a minute long: 200 m is a minute of running
 CANDIDATES = 16  # windows kept per part
 SHORTEST = 10  # frames: a segment is at least this long (a third of a second)
 VELOCITY_TIME = 0.1  # seconds: velocities weigh in the transition cost as offsets over this long
@@ -102,7 +103,11 @@ def query_sequence(db, points_px: np.ndarray, camera: Camera, k: int = 5, partia
         raise StrokeError(f"the stroke starts at x = {ground[0, 0]:.0f} m, z = {ground[0, 2]:.0f} m on the "
                           f"ground, beyond the {WORLD:.0f} m around the origin where characters can be placed")
     path = ground[:, [0, 2]]
-    n = max(1, math.ceil(path_length(path) / PART))
+    length = path_length(path)
+    if length > MAX_PARTS * PART:
+        raise StrokeError(f"the stroke is {length:.0f} m long on the ground; a sequence follows at most "
+                          f"{MAX_PARTS * PART:.0f} m (a minute of running)")
+    n = max(1, math.ceil(length / PART))
     if n == 1:
         return [_whole_window(db, m) for m in query_global(db, points_px, camera, "ground", k, partial)]
     options = [_part_options(db, part, candidates) for part in _parts(path, n)]
