@@ -111,6 +111,18 @@ def click_canvas(page: Page, point) -> None:
     page.mouse.click(x0 + point[0], y0 + point[1])
 
 
+def orbit_by_drag(page: Page, start, end) -> None:
+    """Orbit the camera as a person does in select mode: drag from ``start`` to ``end`` (canvas
+    pixels), then back to drawing."""
+    page.keyboard.press("s")
+    x0, y0 = canvas_origin(page)
+    page.mouse.move(x0 + start[0], y0 + start[1])
+    page.mouse.down()
+    page.mouse.move(x0 + end[0], y0 + end[1], steps=8)
+    page.mouse.up()
+    page.keyboard.press("d")
+
+
 def world_from_body(motion: dict, limb: str) -> np.ndarray:
     """World positions of a limb's end from a DisplayMotion (body frame moved by each frame's)."""
     yaw = np.asarray(motion["heading"])

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 
-from driver import (DESKTOP, densify, mouse_stroke, open_app, path_stroke, project, state, wait_for, wait_idle,
-                    world_from_body)
+from driver import (DESKTOP, densify, distance_to, mouse_stroke, open_app, orbit_by_drag, path_stroke, project,
+                    state, wait_for, wait_idle, world_from_body)
 
 MOCAP_BVH = "cmu-bvh/02_01.bvh.gz"
 
@@ -41,6 +41,16 @@ def test_one_stage_mode_has_no_local_stage_and_matches_limbs_on_the_moving_chara
     assert saved["limbs"]["left_hand"]["window"] == s["chosen"]["limbs"]["left_hand"]
     # The limb was matched under the global camera, the one the page drew with.
     assert saved["limbs"]["left_hand"]["camera"] == saved["global"]["camera"]
+    # The shadows are the limb's world paths on this body: the hand the page draws lies on the chosen
+    # one, and still does once the camera has orbited.
+    chosen = s["shadowWindows"].index(s["chosen"]["limbs"]["left_hand"])
+    drawn = wait_for(page, "s.limbPath !== null && s.limbPath.length > 0")
+    assert max(distance_to(drawn["shadowPaths"][chosen], p) for p in drawn["limbPath"]) < 1.0
+    orbit_by_drag(page, (900, 200), (760, 260))
+    orbited = wait_idle(page)
+    assert orbited["camera"]["view_projection"] != s["camera"]["view_projection"]
+    assert orbited["shadows"] == 5 and all(orbited["shadowPaths"])
+    assert max(distance_to(orbited["shadowPaths"][chosen], p) for p in orbited["limbPath"]) < 1.0
     assert "mode=one-stage" in page.url
     assert page.errors == []
     page.context.close()

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from driver import (DESKTOP, THREE_POSES, canvas_origin, click_canvas, densify, distance_to, lonely_point,
-                    mouse_stroke, open_app, path_stroke, project, state, wait_for, wait_idle, wave_stroke)
+from driver import (DESKTOP, THREE_POSES, click_canvas, densify, distance_to, lonely_point, mouse_stroke, open_app,
+                    orbit_by_drag, path_stroke, project, state, wait_for, wait_idle, wave_stroke)
 from dualmotion.io import parse_bvh
 from dualmotion.motion.profile import detect_profile
 
@@ -101,13 +101,7 @@ def test_the_left_hand_drawn_in_the_local_stage_is_grafted_onto_the_body(session
     # local camera has orbited (the shadows are redrawn from their body-frame paths).
     drawn = wait_for(page, "s.limbPath !== null && s.limbPath.length > 0")
     assert max(distance_to(drawn["shadowPaths"][1], p) for p in drawn["limbPath"]) < 1.0
-    page.keyboard.press("s")
-    x0, y0 = canvas_origin(page)
-    page.mouse.move(x0 + 900, y0 + 150)
-    page.mouse.down()
-    page.mouse.move(x0 + 700, y0 + 260, steps=8)
-    page.mouse.up()
-    page.keyboard.press("d")
+    orbit_by_drag(page, (900, 150), (700, 260))
     orbited = wait_idle(page)
     assert not np.allclose(orbited["camera"]["view_projection"], s["camera"]["view_projection"], atol=1e-3)
     assert orbited["shadows"] == 5 and all(orbited["shadowPaths"])

@@ -17,9 +17,10 @@ class Match:
     in the stroke's canvas pixels, for drawing its shadow (points behind the
     eye left out); ``placement`` ``{"translation": [x, 0, z], "yaw": radians}``
     for the global stage and the one-stage baseline, None for a limb;
-    ``path (L, 3)`` a limb's frames in the body frame (metres), for drawing
-    its shadow under any camera, None for the global stage and the one-stage
-    baseline.
+    ``path (L, 3)`` a limb's frames in the frame its query's camera takes
+    (metres: the body frame for a local query, the world for a one-stage
+    query about a design), for drawing its shadow under any camera; None for
+    the global stage and a one-stage query without a design.
 
     >>> match.to_json()["window"]  # doctest: +SKIP
     '02_01@40'

@@ -117,7 +117,8 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
     moving character placed by ``placement``, best matches a stroke in the global view.
 
     With ``design``, each window's limb moves as it will once grafted onto that design's body,
-    placed by the design's own placement (``placement`` is then not needed).
+    placed by the design's own placement (``placement`` is then not needed), and each match's
+    ``path`` is that limb's world path.
 
     >>> query_one_stage_limb(db, "left_hand", points, camera, best.placement, k=5)  # doctest: +SKIP
     >>> query_one_stage_limb(db, "left_foot", points, camera, design=design)        # doctest: +SKIP
@@ -135,7 +136,9 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
     found, distances = _search(paths, True, projection_query(matrix, camera),
                                resample(clean_stroke(points_px), N_SAMPLES), k, partial)
     placed = {"translation": [float(v) for v in translation], "yaw": yaw}
-    return _matches(db, found, distances, _polylines(paths, found, matrix, camera), [placed] * len(found))
+    # About a design the candidates are world paths already: the page can draw them under any camera.
+    world = paths.points[paths.row_of[found]].astype(float) if design is not None else None
+    return _matches(db, found, distances, _polylines(paths, found, matrix, camera), [placed] * len(found), world)
 
 
 def left_out(db, limb: str, design: Design | None) -> LeftOut:

@@ -69,8 +69,8 @@ class Placement(Strict):
 
 
 class Match(Strict):
-    """One retrieved window (``Match.to_json()``); ``path`` is a limb's in the body frame, for
-    drawing its shadow under any camera (null for a body)."""
+    """One retrieved window (``Match.to_json()``); ``path`` is a limb's in its camera's frame (the body
+    frame for a local query, the world for a one-stage one), for drawing its shadow under any camera."""
 
     window: WindowId
     clip: Annotated[str, Field(max_length=200)]

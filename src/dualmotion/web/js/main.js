@@ -85,8 +85,8 @@ function context() {
 
 const record = (c) => (c.kind === 'global' ? state.global : state.limbs[c.limb] ?? null);
 const onGround = (c) => c.kind === 'global';
-// Global shadows stay on the ground as the camera moves, local ones on their body-frame paths.
-const anchoring = (c) => ({ onGround: onGround(c), inBodyFrame: c.kind === 'local' });
+// Global shadows stay on the ground as the camera moves, a limb's on its 3-D path (body frame or world).
+const anchoring = (c) => ({ onGround: onGround(c), along3d: c.kind !== 'global' });
 
 /** The camera the server gets for a context: what the main view renders with right now. */
 function contextCamera(c) {

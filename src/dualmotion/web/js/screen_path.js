@@ -1,11 +1,11 @@
 // A path in canvas pixels, remembered with the camera it was drawn or
 // projected under. A path on the ground (the global stroke and its shadows)
 // is lifted onto y = 0 through that camera, so it stays on the ground while
-// the camera orbits; a path given with its 3-D points (a local shadow: the
-// limb's path in the body frame, which the local camera's matrix takes) is
-// projected through the camera of the moment; any other path (a stroke in a
-// body-frame or one-stage view) is only shown while the camera is the one it
-// was made with.
+// the camera orbits; a path given with its 3-D points (a limb's shadow: its
+// path in the frame the camera's matrix takes, the body frame for the local
+// camera, the world for the one-stage view) is projected through the camera
+// of the moment; any other path (a limb's stroke) is only shown while the
+// camera is the one it was made with.
 //
 //   const path = anchorPath(points, cameraJson, { onGround: true });
 //   const shadow = anchorPath(match.polyline, cameraJson, { space: match.path });

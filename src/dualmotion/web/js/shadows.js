@@ -5,7 +5,7 @@
 // camera, from where they lie (the ground, or a limb's body-frame path).
 //
 //   const shadows = new Shadows();
-//   shadows.set(matches, cameraJson, { onGround: true });  // or inBodyFrame: each match's 3-D path
+//   shadows.set(matches, cameraJson, { onGround: true });  // or along3d: each match's 3-D path
 //   shadows.layout(currentCameraJson);
 //   const i = shadows.hit([x, y]);            // -1 when nothing is near
 //   shadows.draw(ctx, { chosen: 'clip@40', hovered: i });
@@ -29,9 +29,9 @@ export class Shadows {
     return this.matches.length;
   }
 
-  set(matches, camera, { onGround = false, inBodyFrame = false } = {}) {
+  set(matches, camera, { onGround = false, along3d = false } = {}) {
     this.matches = matches;
-    this.paths = matches.map((m) => anchorPath(m.polyline, camera, { onGround, space: inBodyFrame ? m.path : null }));
+    this.paths = matches.map((m) => anchorPath(m.polyline, camera, { onGround, space: along3d ? m.path : null }));
     this.screen = [];
   }
 
