@@ -65,10 +65,7 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
     if space not in SPACES:
         raise DatabaseError(f"unknown space {space!r}: choose one of {', '.join(SPACES)}")
     stroke_px = clean_stroke(points_px)
-    start = camera.unproject_to_ground(stroke_px[:1])[0]
-    if np.abs(start).max() > WORLD:
-        raise StrokeError(f"the stroke starts at x = {start[0]:.0f} m, z = {start[2]:.0f} m on the ground, "
-                          f"beyond the {WORLD:.0f} m around the origin where characters can be placed")
+    start = placeable(camera.unproject_to_ground(stroke_px[:1]))[0]
     matrix = camera.view_projection @ placement_matrix(start)
     if space == "screen":
         found, distances = _search(global_candidates(db), True, projection_query(matrix, camera),
@@ -162,6 +159,16 @@ def _search(candidates: Candidates, project: bool, query: np.ndarray, stroke: np
     if project and len(candidates.points) and not len(found):
         raise CameraError("the camera puts every window's trajectory behind the eye: look toward the character")
     return found, distances
+
+
+def placeable(ground: np.ndarray) -> np.ndarray:
+    """``ground (M, 3)``, a stroke cast onto the ground, or StrokeError if it starts beyond ``WORLD``
+    metres of the origin, where no character can be placed."""
+    start = ground[0]
+    if np.abs(start).max() > WORLD:
+        raise StrokeError(f"the stroke starts at x = {start[0]:.0f} m, z = {start[2]:.0f} m on the ground, "
+                          f"beyond the {WORLD:.0f} m around the origin where characters can be placed")
+    return ground
 
 
 def projection_query(matrix: np.ndarray, camera: Camera) -> np.ndarray:

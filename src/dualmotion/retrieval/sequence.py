@@ -14,7 +14,7 @@ as motion matching measures it (the end effectors relative to the centre
 of mass in the body frame, their velocities and the centre of mass's, one
 frame each side), and how far the following segment starts from where the
 one before would be a frame later, on the ground and in heading
-(:func:`transition_cost`). What is left of the jump is blended away where
+(:func:`transition_costs`). What is left of the jump is blended away where
 the segments are joined (:func:`~dualmotion.compose.transition.join`).
 
 The ``k`` best sequences are exact among those whose segments are each
@@ -50,7 +50,7 @@ from dualmotion.motion.mass import centre_of_mass
 from dualmotion.retrieval.candidates import candidate_curve, ground_yaw, path_length
 from dualmotion.retrieval.frechet import best_prefix
 from dualmotion.retrieval.index import ground_candidates
-from dualmotion.retrieval.queries import FAR_PIXELS, WORLD, _check_k, _search, ground_query, query_global
+from dualmotion.retrieval.queries import FAR_PIXELS, _check_k, _search, ground_query, placeable, query_global
 from dualmotion.sketch.camera import Camera
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
 
@@ -98,11 +98,7 @@ def query_sequence(db, points_px: np.ndarray, camera: Camera, k: int = 5, partia
     """
     _check_k(k)
     stroke_px = clean_stroke(points_px)
-    ground = camera.unproject_to_ground(stroke_px)
-    if np.abs(ground[0]).max() > WORLD:
-        raise StrokeError(f"the stroke starts at x = {ground[0, 0]:.0f} m, z = {ground[0, 2]:.0f} m on the "
-                          f"ground, beyond the {WORLD:.0f} m around the origin where characters can be placed")
-    path = ground[:, [0, 2]]
+    path = placeable(camera.unproject_to_ground(stroke_px))[:, [0, 2]]
     length = path_length(path)
     if length > MAX_PARTS * PART:
         raise StrokeError(f"the stroke is {length:.0f} m long on the ground; a sequence follows at most "
