@@ -12,7 +12,10 @@ held still in the air.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from dualmotion.motion.profile import SkeletonProfile
 
@@ -24,17 +27,31 @@ SIDES = ("left", "right")
 def foot_contacts(positions: np.ndarray, profile: SkeletonProfile, fps: float) -> np.ndarray:
     """``(F, 2)`` booleans, left foot then right, from world joint positions ``(F, J, 3)``.
 
-    Speeds are central differences (one-sided at the ends), so one frame alone is never planted.
+    Speeds are central differences (one-sided at the ends, as ``np.gradient`` takes them), so one
+    frame alone is never planted.
     """
-    planted = np.zeros((len(positions), len(SIDES)), bool)
     if len(positions) < 2:
-        return planted
-    for side, name in enumerate(SIDES):
-        feet = positions[:, foot_joints(profile, name)]
-        lowest = np.argmin(feet[..., 1], axis=1)
-        ground = np.linalg.norm(np.gradient(feet[..., [0, 2]], axis=0), axis=-1) * fps
-        rows = np.arange(len(positions))
-        planted[:, side] = (feet[rows, lowest, 1] < HEIGHT) & (ground[rows, lowest] < SPEED)
+        return np.zeros((len(positions), len(SIDES)), bool)
+    feet = [np.array(foot_joints(profile, name), np.int64) for name in SIDES]
+    return _planted(np.ascontiguousarray(positions, dtype=np.float64), feet[0], feet[1], float(fps))
+
+
+@njit(cache=True)
+def _planted(positions, left, right, fps):
+    # Compiled: every join reads the contacts of both segments, and numpy's per-call cost is most of it.
+    n = len(positions)
+    planted = np.zeros((n, 2), np.bool_)
+    for side, feet in enumerate((left, right)):
+        for f in range(n):
+            low = 0
+            for i in range(1, len(feet)):
+                if positions[f, feet[i], 1] < positions[f, feet[low], 1]:
+                    low = i
+            j = feet[low]
+            a, b = max(f - 1, 0), min(f + 1, n - 1)
+            dx = (positions[b, j, 0] - positions[a, j, 0]) / (b - a)
+            dz = (positions[b, j, 2] - positions[a, j, 2]) / (b - a)
+            planted[f, side] = positions[f, j, 1] < HEIGHT and math.sqrt(dx * dx + dz * dz) * fps < SPEED
     return planted
 
 

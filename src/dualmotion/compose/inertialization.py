@@ -30,7 +30,10 @@ True
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 from scipy.spatial.transform import Rotation
 
 from dualmotion.motion.motion import Motion
@@ -109,16 +112,29 @@ def schedule(offset: np.ndarray, before: np.ndarray, steps: np.ndarray, length: 
 
 def turns(rotations: np.ndarray) -> np.ndarray:
     """How far each joint turns from one frame to the next, radians ``(F - 1, J)``: the angle of
-    ``q[f + 1] q[f]^-1``, ``2 atan2(|v|, |w|)`` as scipy measures it, from unit quaternions
-    ``(x, y, z, w)`` without building Rotation objects (this runs for every joint at every join)."""
+    ``q[f + 1] q[f]^-1``, ``2 atan2(|v|, |w|)`` as scipy measures it, from quaternions ``(x, y, z, w)``
+    ``(F, J, 4)``, compiled (this runs for every joint at every join, and numpy's temporaries cost
+    ten times the arithmetic)."""
     if len(rotations) < 2:
         return np.zeros((0, rotations.shape[1]))
-    q = rotations / np.linalg.norm(rotations, axis=-1, keepdims=True)
-    a, b = q[:-1], q[1:]
-    # Vector and scalar parts of b * conj(a).
-    v = a[..., 3:] * b[..., :3] - b[..., 3:] * a[..., :3] - np.cross(b[..., :3], a[..., :3])
-    w = np.sum(a * b, axis=-1)
-    return 2 * np.arctan2(np.linalg.norm(v, axis=-1), np.abs(w))
+    return _turns(np.ascontiguousarray(rotations, dtype=np.float64))
+
+
+@njit(cache=True)
+def _turns(q):
+    out = np.empty((q.shape[0] - 1, q.shape[1]))
+    for f in range(q.shape[0] - 1):
+        for j in range(q.shape[1]):
+            ax, ay, az, aw = q[f, j, 0], q[f, j, 1], q[f, j, 2], q[f, j, 3]
+            bx, by, bz, bw = q[f + 1, j, 0], q[f + 1, j, 1], q[f + 1, j, 2], q[f + 1, j, 3]
+            # Vector and scalar parts of b * conj(a), scaled back to unit quaternions.
+            vx = aw * bx - bw * ax - (by * az - bz * ay)
+            vy = aw * by - bw * ay - (bz * ax - bx * az)
+            vz = aw * bz - bw * az - (bx * ay - by * ax)
+            w = ax * bx + ay * by + az * bz + aw * bw
+            norms = math.sqrt((ax * ax + ay * ay + az * az + aw * aw) * (bx * bx + by * by + bz * bz + bw * bw))
+            out[f, j] = 2 * math.atan2(math.sqrt(vx * vx + vy * vy + vz * vz) / norms, abs(w) / norms)
+    return out
 
 
 def half_past(frames: np.ndarray) -> np.ndarray:
