@@ -251,7 +251,9 @@ def test_bad_build_inputs_are_named(mocap, tmp_path):
     with pytest.raises(DatabaseError, match="not a motion file"):
         build_database([mocap / "cmu-asfamc/02.asf"], out)
     with pytest.raises(DatabaseError, match="no clip is at least 100 frames long at 30 fps"):
-        build_database([mocap / "cmu-asfamc/02_01.amc.gz"], out)
+        build_database([mocap / "cmu-asfamc/02_01.amc.gz"], out, shortest=100)  # 86 frames
+    with pytest.raises(DatabaseError, match="the shortest window must be from 2 frames to a window"):
+        build_database([mocap / "cmu-asfamc/02_01.amc.gz"], out, shortest=101)
     with pytest.raises(DatabaseError, match="a stride of at least 1"):
         build_database([mocap / "cmu-asfamc/02_01.amc.gz"], out, stride=0)
     bad = tmp_path / "d.tsv"

@@ -25,10 +25,11 @@ def test_json_lists_every_clip_with_its_length_and_window_ids(capsys, db):
     assert [c["id"] for c in clips] == [c.id for c in db.clips]
     assert sum(len(c["window_ids"]) for c in clips) == db.n_windows
     walk = next(c for c in clips if c["id"] == "05_01")
-    assert set(walk) == {"id", "description", "source", "frames", "seconds", "window_ids"}
+    assert set(walk) == {"id", "description", "source", "frames", "seconds", "window_ids", "window_frames"}
     assert walk["description"] == "walk" and walk["source"].endswith("05_01.amc.gz")
     assert walk["frames"] == 150 and walk["seconds"] == 5.0
     assert walk["window_ids"] == [f"05_01@{s}" for s in range(0, 51, 10)]  # 100-frame windows every 10
+    assert walk["window_frames"] == 100
 
 
 def test_the_table_names_each_clip_and_says_when_nothing_matches(capsys, db):
@@ -50,5 +51,5 @@ def test_info_json_gives_each_clips_frames_and_window_count(capsys, db):
     assert main(["db", "info", "--json"]) == 0
     listed = json.loads(capsys.readouterr().out)["clip_list"]
     assert listed[0] == {"id": db.clips[0].id, "frames": db.clips[0].frames,
-                         "windows": int((db.window_clip == 0).sum())}
+                         "windows": int((db.window_clip == 0).sum()), "window_frames": 100}
     assert sum(c["windows"] for c in listed) == db.n_windows and len(listed) == len(db.clips)

@@ -4,11 +4,16 @@ Per clip: read it, drop a leading T-pose frame (:mod:`~dualmotion.database.tpose
 resample to one rate (rotations by slerp), find the skeleton's profile,
 put the floor at y = 0 (:mod:`~dualmotion.database.floor`), and precompute
 per frame what retrieval reads: the world centre of mass, the heading, and
-the head and hands relative to the centre of mass in the body frame. Clips
-shorter than one window are left out. Windows start every ``stride``
-frames while a whole window fits. A file that cannot be read (an AMC
-without its ASF, a binary file named ``.bvh``) is left out and reported,
-so one bad file in a folder does not cost the rest; ``strict`` stops at it.
+the head and hands relative to the centre of mass in the body frame. Windows
+start every ``stride`` frames while a whole window fits. A clip shorter than
+one window but at least ``shortest`` frames (one second by default) has one
+window, all of it; shorter clips are left out. Windows that end where their
+clip ends rather than windows of several lengths: each short clip costs one
+window, long clips keep exactly the windows they had, and every per-window
+path keeps one shape (see :mod:`~dualmotion.database.database`). A file
+that cannot be read (an AMC without its ASF, a binary file named ``.bvh``)
+is left out and reported, so one bad file in a folder does not cost the
+rest; ``strict`` stops at it.
 
 Motion is kept exact enough to rebuild every pose within a millimetre
 (a fraction of one in practice): int16 local rotations of every joint
@@ -52,7 +57,8 @@ class BuildReport:
     """What a build did, for the command line to tell."""
 
     database: Database
-    skipped: list[str]  # clips shorter than one window
+    skipped: list[str]  # clips shorter than the shortest window
+    short: list[str]  # clips shorter than one window, each with one window of all its frames
     tposes_dropped: list[str]  # clips whose leading T-pose frame was dropped
     descriptions: Path | None
     unreadable: list[MotionFileError]  # files left out, each with why (its path, line, message)
@@ -61,8 +67,12 @@ class BuildReport:
 def build_database(sources: list[str | Path], output: str | Path, fps: float = 30.0, window_length: int = 100,
                    stride: int = 10, descriptions: str | Path | None = None,
                    mapping: dict[str, str] | None = None, progress: bool = False,
-                   strict: bool = False) -> BuildReport:
+                   strict: bool = False, shortest: int | None = None) -> BuildReport:
     """Build the database of every motion file in ``sources`` into ``output``.
+
+    Clips of ``shortest`` frames (default: one second at ``fps``, at most a
+    window) to ``window_length`` have one window, all of them (``report.short``);
+    shorter ones are left out (``report.skipped``).
 
     ``descriptions`` is a clip descriptions TSV (default: found beside the
     sources, see :mod:`~dualmotion.database.sources`); ``mapping`` gives
@@ -77,6 +87,9 @@ def build_database(sources: list[str | Path], output: str | Path, fps: float = 3
     if not fps > 0 or window_length < 2 or stride < 1:
         raise DatabaseError(f"need fps > 0, a window of at least 2 frames and a stride of at least 1; "
                             f"got fps {fps}, window {window_length}, stride {stride}")
+    shortest = min(max(2, round(fps)), window_length) if shortest is None else shortest
+    if not 2 <= shortest <= window_length:
+        raise DatabaseError(f"the shortest window must be from 2 frames to a window ({window_length}), got {shortest}")
     files = motion_files(sources)
     descriptions = Path(descriptions) if descriptions is not None else find_descriptions(sources)
     described = read_descriptions(descriptions) if descriptions is not None else {}
@@ -98,7 +111,7 @@ def build_database(sources: list[str | Path], output: str | Path, fps: float = 3
             motion = resample(trimmed, fps)
             if trimmed is not captured:
                 tposes.append(clip_id)
-            if motion.n_frames < window_length:
+            if motion.n_frames < shortest:
                 skipped.append(clip_id)
             else:
                 data, skeleton, floor, moving = _clip_data(motion, path, mapping)
@@ -114,27 +127,29 @@ def build_database(sources: list[str | Path], output: str | Path, fps: float = 3
         raise DatabaseError(f"could not read any of the {len(files)} motion files, nothing to build:\n"
                             + "\n".join(f"  {error}" for error in unreadable))
     if not clips:
-        raise DatabaseError(f"no clip is at least {window_length} frames long at {fps:g} fps: nothing to build"
+        raise DatabaseError(f"no clip is at least {shortest} frames long at {fps:g} fps: nothing to build"
                             + (f" ({len(unreadable)} other files could not be read)" if unreadable else ""))
     for key, name in (("frame_offset", "com"), ("rotation_offset", "rotations"),
                       ("translation_offset", "translations")):
         rows = np.cumsum([0] + [len(part) for part in columns[name]]).tolist()
         for clip, first in zip(clips, rows):
             clip[key] = first
-    starts = [np.arange(0, clip["frames"] - window_length + 1, stride) for clip in clips]
+    starts = [np.arange(0, max(clip["frames"] - window_length, 0) + 1, stride) for clip in clips]
     arrays = {name: np.concatenate(parts) for name, parts in columns.items()}
     arrays["window_clip"] = np.repeat(np.arange(len(clips)), [len(s) for s in starts]).astype(np.int32)
     arrays["window_start"] = np.concatenate(starts).astype(np.int32)
     header = {
         "created_by": f"dualmotion {__version__}",
-        "fps": float(fps), "window_length": window_length, "stride": stride, "limbs": list(LIMBS),
+        "fps": float(fps), "window_length": window_length, "stride": stride, "shortest": shortest,
+        "limbs": list(LIMBS),
         "sources": [str(s) for s in sources],
         "descriptions": str(descriptions) if descriptions is not None else None,
         "skeletons": [json.loads(text) for text in skeletons],
         "clips": clips,
     }
     write_dmdb(output, header, arrays)
-    return BuildReport(Database.open(output), skipped, tposes, descriptions, unreadable)
+    short = [clip["id"] for clip in clips if clip["frames"] < window_length]
+    return BuildReport(Database.open(output), skipped, short, tposes, descriptions, unreadable)
 
 
 def _clip_data(motion, path: Path, mapping: dict[str, str] | None) -> tuple[dict, dict, float, list[int]]:

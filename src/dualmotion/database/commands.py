@@ -29,6 +29,9 @@ def register(subparsers) -> None:
     build.add_argument("--fps", type=float, default=30.0, help="frame rate to resample to (default: 30)")
     build.add_argument("--window", type=int, default=100, metavar="L", help="window length in frames (default: 100)")
     build.add_argument("--stride", type=int, default=10, help="frames between window starts (default: 10)")
+    build.add_argument("--shortest", type=int, metavar="FRAMES",
+                       help="shortest clip kept: a clip shorter than a window has one window, all of it "
+                            "(default: one second, at most a window)")
     build.add_argument("--descriptions", type=Path, metavar="TSV",
                        help="clip descriptions (clip<TAB>description<TAB>fps); default: "
                             "cmu-clip-descriptions.tsv in or above a source folder, if any")
@@ -61,12 +64,15 @@ def run_build(args: argparse.Namespace) -> None:
     began = time.perf_counter()
     mapping = read_mapping(args.mapping) if args.mapping else None
     report = build_database(args.sources, args.output, args.fps, args.window, args.stride,
-                            args.descriptions, mapping, progress=True, strict=args.strict)
+                            args.descriptions, mapping, progress=True, strict=args.strict, shortest=args.shortest)
     db = report.database
     print(f"wrote {args.output}: {len(db.clips)} clips, {db.com.shape[0]:,} frames, {db.n_windows:,} windows, "
           f"{_megabytes(args.output)} in {time.perf_counter() - began:.1f} s")
+    if report.short:
+        print(f"{len(report.short)} clips shorter than a window ({db.window_length} frames) have one window, "
+              f"all of their frames: {', '.join(report.short)}")
     if report.skipped:
-        print(f"left out {len(report.skipped)} clips shorter than {db.window_length} frames at {db.fps:g} fps: "
+        print(f"left out {len(report.skipped)} clips shorter than {db.shortest} frames at {db.fps:g} fps: "
               f"{', '.join(report.skipped)}")
     if report.tposes_dropped:
         print(f"dropped the leading T-pose frame of {', '.join(report.tposes_dropped)}")
@@ -86,7 +92,10 @@ def run_info(args: argparse.Namespace) -> None:
     print(f"database   {info['path']} ({_megabytes(db.path)}, format {info['format_version']})")
     print(f"clips      {info['clips']} from {', '.join(info['sources'])}")
     print(f"frames     {info['frames']:,} at {info['fps']:g} fps ({info['frames'] / info['fps'] / 60:.1f} min)")
-    print(f"windows    {info['windows']:,} of {info['window_length']} frames every {info['stride']}")
+    length, short = info["window_length"], info["short_windows"]
+    whole = f"{info['windows'] - short:,} of {length} frames every {info['stride']}"
+    print(f"windows    {info['windows']:,}: {whole}, {short} shorter (the whole of each clip of "
+          f"{info['shortest']} to {length - 1} frames)" if short else f"windows    {whole}")
     print(f"skeletons  {len(info['skeletons'])}")
     for k, s in enumerate(info["skeletons"]):
         clips = s["clips"]
@@ -107,14 +116,16 @@ def run_clips(args: argparse.Namespace) -> None:
     print(f"{'clip':<{width}}  {'frames':>6}  {'seconds':>7}  {'windows':<22}  description")
     for r in rows:
         ids = r["window_ids"]
-        windows = f"{len(ids)}: {ids[0]}" + (f" … @{ids[-1].rpartition('@')[2]}" if len(ids) > 1 else "")
+        windows = f"{len(ids)}: {ids[0]}" + (f" … @{ids[-1].rpartition('@')[2]}" if len(ids) > 1 else
+                                             " (all of it)" if r["frames"] < db.window_length else "")
         print(f"{r['id']:<{width}}  {r['frames']:>6}  {r['seconds']:>7.1f}  {windows:<22}  {r['description']}")
     print(f"{len(rows)} of {len(db.clips)} clips; window ids are clip@start, every {db.stride} frames")
 
 
 def clip_rows(db: Database, grep: str | None = None) -> list[dict]:
     """What ``db clips --json`` prints: each clip whose id or description contains ``grep``
-    (any case), with its description, frames, seconds and window ids.
+    (any case), with its description, frames, seconds, window ids and frames per window
+    (``window_frames``: the window length, or all of a clip shorter than a window).
 
     >>> [r["id"] for r in clip_rows(Database.open_default(), "veer left")]  # doctest: +SKIP
     ['16_11', '16_12']
@@ -124,21 +135,28 @@ def clip_rows(db: Database, grep: str | None = None) -> list[dict]:
     for w, c in enumerate(db.window_clip):
         windows[c].append(db.window_ids[w])
     return [{"id": clip.id, "description": clip.description, "source": clip.source, "frames": clip.frames,
-             "seconds": round(clip.frames / db.fps, 3), "window_ids": windows[c]}
+             "seconds": round(clip.frames / db.fps, 3), "window_ids": windows[c],
+             "window_frames": min(clip.frames, db.window_length)}
             for c, clip in enumerate(db.clips)
             if needle in clip.id.casefold() or needle in clip.description.casefold()]
 
 
 def describe(db: Database) -> dict:
-    """What ``db info --json`` prints."""
+    """What ``db info --json`` prints: ``short_windows`` are the windows of fewer than ``window_length``
+    frames (at least ``shortest``), one for each clip of ``short_clips``."""
+    short = db.window_frames < db.window_length
     return {
         "path": str(db.path), "bytes": db.path.stat().st_size, "format_version": FORMAT_VERSION,
         "clips": len(db.clips), "frames": int(db.com.shape[0]), "windows": db.n_windows,
-        "fps": db.fps, "window_length": db.window_length, "stride": db.stride, "sources": db.sources,
+        "fps": db.fps, "window_length": db.window_length, "stride": db.stride, "shortest": db.shortest,
+        "short_windows": int(short.sum()),
+        "short_clips": [db.clips[int(c)].id for c in db.window_clip[short]],
+        "sources": db.sources,
         "skeletons": [{"joints": len(s), "root": s.names[p.root],
                        "clips": [c.id for c in db.clips if c.skeleton == k]}
                       for k, (s, p) in enumerate(zip(db.skeletons, db.profiles))],
-        "clip_list": [{"id": r["id"], "frames": r["frames"], "windows": len(r["window_ids"])} for r in clip_rows(db)],
+        "clip_list": [{"id": r["id"], "frames": r["frames"], "windows": len(r["window_ids"]),
+                       "window_frames": r["window_frames"]} for r in clip_rows(db)],
     }
 
 

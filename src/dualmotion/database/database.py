@@ -6,6 +6,14 @@ clips[c].frames`` of ``com``, ``heading`` and ``limbs``. A window is an
 index range, ``window_start[w]`` frames into clip ``window_clip[w]``, so
 memory grows with the frames, not with the windows. Everything is in
 metres with the floor at y = 0 (estimated per clip from the feet).
+
+Windows are ``window_length`` frames, except in a clip shorter than that
+(but at least ``shortest`` frames, one second by default): its one window
+is all of it, ``window_frames[w]`` real frames. Every path array
+stays ``(W, window_length, ...)``: a short window's rows list its frames at
+an even pace, some twice, which traces the same polyline, and retrieval
+resamples every path by arc length, so it sees the real path. What makes a
+motion (``window_motion``) takes the real frames only.
 """
 
 from __future__ import annotations
@@ -28,15 +36,19 @@ DEFAULT_PATH = Path(__file__).resolve().parent / "data" / "default.dmdb"
 
 
 class Database:
-    """Windows of ``window_length`` frames over every clip, with what retrieval reads.
+    """Windows of ``window_length`` frames over every clip (a short clip's one window is all of it),
+    with what retrieval reads.
 
     >>> db = Database.open_default()
-    >>> db.fps, db.window_length, db.window_ids[0]               # doctest: +SKIP
-    (30.0, 100, '01_01@0')
+    >>> db.fps, db.window_length, db.shortest, db.window_ids[0]  # doctest: +SKIP
+    (30.0, 100, 30, '01_01@0')
     >>> db.global_trajectories().shape                            # doctest: +SKIP
     (W, 100, 2)
-    >>> db.window_motion(db.window_index("02_01@10")).n_frames    # doctest: +SKIP
+    >>> db.window_motion(db.window_index("05_01@10")).n_frames    # doctest: +SKIP
     100
+    >>> w = db.window_index("02_01@0")  # a clip of 86 frames: its one window  # doctest: +SKIP
+    >>> db.window_frames[w], db.window_motion(w).n_frames         # doctest: +SKIP
+    (86, 86)
     """
 
     def __init__(self, path: Path, header: dict, arrays: dict[str, np.ndarray]):
@@ -46,6 +58,7 @@ class Database:
         except ValueError as error:
             raise DatabaseError(f"{path}: damaged database ({error})") from None
         self.fps, self.window_length, self.stride = contents.fps, contents.window_length, contents.stride
+        self.shortest = contents.shortest
         self.sources, self.skeletons, self.profiles = contents.sources, contents.skeletons, contents.profiles
         self.clips = contents.clips
         self._moving = contents.moving
@@ -55,6 +68,9 @@ class Database:
         self._rotations, self._translations = arrays["rotations"], arrays["translations"]
         self.window_clip, self.window_start = arrays["window_clip"], arrays["window_start"]
         self.n_windows = len(self.window_clip)
+        frames = np.array([c.frames for c in self.clips], np.int64)
+        # Real frames of each window: window_length, or all of a clip shorter than that.
+        self.window_frames = np.minimum(self.window_length, frames[self.window_clip] - self.window_start)
         self.window_ids = [f"{self.clips[c].id}@{start}"
                            for c, start in zip(self.window_clip.tolist(), self.window_start.tolist())]
         self._window_of = {w: i for i, w in enumerate(self.window_ids)}
@@ -68,7 +84,7 @@ class Database:
 
     @classmethod
     def open_default(cls) -> Database:
-        """The database shipped with DualMotion: the CMU ASF/AMC clips long enough for a window."""
+        """The database shipped with DualMotion: every CMU ASF/AMC clip of at least one second."""
         if not DEFAULT_PATH.is_file():
             raise DatabaseError(f"the default database {DEFAULT_PATH} is missing; "
                                 "rebuild it with 'python -m dualmotion.database.default'")
@@ -87,14 +103,24 @@ class Database:
             raise DatabaseError(f"unknown window {window_id!r}: no clip {clip or window_id!r} in the database")
         c = self._clip_of[clip]
         last = self.clips[c].frames - self.window_length
+        if last < 0:
+            raise DatabaseError(f"unknown window {window_id!r}: clip {clip!r} is shorter than a window "
+                                f"({self.clips[c].frames} frames), its one window is {clip}@0")
         raise DatabaseError(f"unknown window {window_id!r}: windows of clip {clip!r} start at frames "
                             f"0, {self.stride}, ... up to {last - last % self.stride}, not {start!r}")
 
     def window_rows(self) -> np.ndarray:
-        """Rows ``(W, L)`` of every window's frames in the per-frame arrays."""
+        """Rows ``(W, L)`` of every window's frames in the per-frame arrays; a short window's
+        ``n`` frames at an even pace, first and last included (row ``t`` is frame ``t n // L``).
+
+        >>> rows = db.window_rows()[db.window_index("09_03@0")]  # a clip of 32 frames  # doctest: +SKIP
+        >>> (rows - rows[0])[:6].tolist(), int(rows[-1] - rows[0])                       # doctest: +SKIP
+        ([0, 0, 0, 0, 1, 1], 31)
+        """
         offsets = np.array([c.frame_offset for c in self.clips], np.int64)
         first = offsets[self.window_clip] + self.window_start
-        return first[:, None] + np.arange(self.window_length)
+        steps = np.arange(self.window_length) * self.window_frames[:, None] // self.window_length
+        return first[:, None] + steps
 
     def global_trajectories(self) -> np.ndarray:
         """Ground-plane ``(x, z)`` of the centre of mass ``(W, L, 2)``, each window
@@ -148,12 +174,12 @@ class Database:
         return np.concatenate(rows), quats / norms
 
     def window_motion(self, w: int) -> Motion:
-        """Window ``w`` normalised: its centre of mass starts above the origin
-        (x = z = 0), floor at y = 0, heading as captured."""
+        """Window ``w``'s ``window_frames[w]`` frames normalised: its centre of mass starts above
+        the origin (x = z = 0), floor at y = 0, heading as captured."""
         if not 0 <= w < self.n_windows:
             raise DatabaseError(f"no window {w}: the database has windows 0 to {self.n_windows - 1}")
         c, start = int(self.window_clip[w]), int(self.window_start[w])
-        motion = self.segment_motion(c, start, start + self.window_length)
+        motion = self.segment_motion(c, start, start + int(self.window_frames[w]))
         motion.name = self.window_ids[w]
         return motion
 
@@ -182,6 +208,6 @@ def open_database(path: str | Path | None) -> Database:
     """``Database.open(path)``, or the shipped default when ``path`` is None (every ``--db`` option).
 
     >>> open_database(None).n_windows  # doctest: +SKIP
-    6669
+    6760
     """
     return Database.open(path) if path else Database.open_default()

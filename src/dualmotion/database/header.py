@@ -47,6 +47,7 @@ class Contents:
     fps: float
     window_length: int
     stride: int
+    shortest: int  # frames of the shortest window: a clip shorter than one window has one window, all of it
     sources: list[str]
     skeletons: list[Skeleton]
     profiles: list[SkeletonProfile]
@@ -83,6 +84,8 @@ def _decode(header: dict, arrays: dict[str, np.ndarray]) -> Contents:
         raise ValueError(f"fps is {fps!r}, expected a positive number")
     window_length = _whole(header["window_length"], "window_length", 1)
     stride = _whole(header["stride"], "stride", 1)
+    # Files written before short clips were kept have no "shortest": every window is whole.
+    shortest = _whole(header.get("shortest", window_length), "shortest", 1, window_length)
     sources = [_typed(str, s, "a source") for s in _typed(list, header["sources"], "sources")]
     if header["limbs"] != list(LIMBS):
         raise ValueError(f"it stores the paths of {header['limbs']!r}, this DualMotion needs {list(LIMBS)}: "
@@ -126,9 +129,12 @@ def _decode(header: dict, arrays: dict[str, np.ndarray]) -> Contents:
         if window_clip.min() < 0 or window_clip.max() >= len(clips):
             raise ValueError("windows refer to clips that do not exist")
         lengths = np.array([clip.frames for clip in clips])[window_clip]
-        if window_start.min() < 0 or np.any(window_start.astype(np.int64) + window_length > lengths):
+        start = window_start.astype(np.int64)
+        # A window runs past its clip's end only as the one window of a clip shorter than a window.
+        whole = (start == 0) & (lengths >= shortest)
+        if start.min() < 0 or np.any((start + window_length > lengths) & ~whole):
             raise ValueError("windows run past the end of their clips")
-    return Contents(float(fps), window_length, stride, sources, skeletons, profiles, clips, moving,
+    return Contents(float(fps), window_length, stride, shortest, sources, skeletons, profiles, clips, moving,
                     rotation_offset, translation_offset, arrays)
 
 
