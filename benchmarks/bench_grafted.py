@@ -35,10 +35,11 @@ def strokes(db, design: Design, limb: str, rng, count: int):
     """Casual strokes over the limb of random windows grafted onto ``design`` (by ``compose``, so that
     nothing of the engine is built before the timed first query), each with its camera."""
     profile = db.profile_of(db.window_index(design.global_window))
+    whole = np.flatnonzero(db.window_frames == db.window_length)  # a shorter limb window cannot be grafted
     out = []
     while len(out) < count:
         camera = local_camera(rng.uniform(2, 3.5), rng.uniform(-math.pi, math.pi), rng.uniform(-0.2, 0.6), 800, 600)
-        motion = compose(db, design.with_limb(limb, db.window_ids[rng.integers(db.n_windows)]))
+        motion = compose(db, design.with_limb(limb, db.window_ids[rng.choice(whole)]))
         pixels, in_front = camera.project(body_paths(motion, profile).limbs[:, LIMBS.index(limb)])
         if in_front.all() and np.ptp(pixels, axis=0).max() > 20:
             out.append((pixels + hand_noise(rng, len(pixels)), camera))
@@ -57,13 +58,14 @@ def run(out_dir: Path) -> None:
     figures = {"bodies_per_limb": BODIES, "later_per_body": LATER, "limbs": {}}
     print(f"{'limb':<11} {'setup ms':>9} {'first p50':>10} {'first max':>10} {'later p50':>10} {'later p95':>10} "
           f"{'body-free':>10} {'ratio':>6} {'partial/s':>10}")
+    whole = np.flatnonzero(db.window_frames == db.window_length)
     for limb in LIMBS:
         setup = timed(lambda: grafted_candidates(db, Design(db.window_ids[0]), limb))  # per database, once
         first, later, free, partial = [], [], [], []
         for b in range(BODIES):
             body = db.window_ids[rng.integers(db.n_windows)]
             other = [o for o in LIMBS if o != limb][b % 4]
-            design = Design(body, limbs={other: db.window_ids[rng.integers(db.n_windows)]} if b % 2 else {})
+            design = Design(body, limbs={other: db.window_ids[rng.choice(whole)]} if b % 2 else {})
             drawn = strokes(db, design, limb, rng, LATER + 1)
             first.append(timed(lambda: query_local(db, limb, *drawn[0], design=design)))
             for points, camera in drawn[1:]:

@@ -8,8 +8,9 @@ window. The search
    the most promising leaves;
 3. bounds the windows of every leaf whose bound does not exceed the limit
    (the k-th best distance found so far, or less);
-4. evaluates the windows whose bound does not exceed the limit in rounds
-   spread over the cores.
+4. evaluates the windows whose bound does not exceed the limit, by
+   increasing bound: the first one at a time, the rest in rounds spread
+   over the cores.
 
 A round couples each candidate with the stroke at the same pace: that
 coupling's longest leash is an upper bound, so the k-th smallest of them
@@ -32,12 +33,13 @@ from dualmotion.retrieval.index import LEAF
 
 # The first round (windows with the smallest bounds: they bring the limit
 # down most) takes one window in FIRST_SHARE, at least k, at most FIRST_ROUND.
-# Up to SORTED remaining windows go by increasing bound, in rounds growing
-# from k; more go in leaf order. Rounds grow to ROUND, enough to keep both
-# cores busy.
+# The remaining windows within the limit go by increasing bound: the first
+# SERIAL one at a time, each with the limit the ones before leave (a parallel
+# round costs more to start than a few windows take), the rest in rounds
+# growing to ROUND, enough to keep both cores busy.
 FIRST_SHARE = 16
 FIRST_ROUND = 64
-SORTED = 4096
+SERIAL = 128
 ROUND = 256
 
 
@@ -87,32 +89,58 @@ def _first_round(features, leaf_bound, leaf_start, how, found):
 
 @njit(cache=True)
 def _other_rounds(rows, bound, done, how, found):
-    """Evaluate ``rows`` but those ``done`` (sorted), by increasing bound when few enough to sort,
-    else in leaf order, each skipped if its bound exceeds the limit by its turn; how many were built."""
+    """Evaluate ``rows`` but those ``done`` (sorted) by increasing bound, each skipped once its bound
+    exceeds the limit by its turn: the first ``SERIAL`` one at a time, the rest in rounds growing
+    to ``ROUND``; how many were built."""
     _, upper, best, _ = found
     k = len(best)
-    ordered = len(rows) <= SORTED
-    order = np.argsort(bound) if ordered else np.arange(len(rows))
-    most = max(k, ROUND)
-    built, position, size = 0, 0, k if ordered else most
-    batch = np.empty(most, dtype=np.int64)
-    batch_bound = np.empty(most)
-    while position < len(rows):
+    # The limit only falls: windows above it now never matter, and sorting the rest alone is cheap.
+    limit = min(upper[k - 1], best[k - 1])
+    within = np.flatnonzero((bound <= limit) & (bound < np.inf))
+    order = within[np.argsort(bound[within])]
+    built, position = 0, 0
+    while position < len(order) and built < SERIAL:
+        at = order[position]
+        if bound[at] > min(upper[k - 1], best[k - 1]):
+            return built
+        if not _contains(done, rows[at]):
+            _one(rows[at], bound[at], how, found)
+            built += 1
+        position += 1
+    size = ROUND // 4
+    batch = np.empty(ROUND, dtype=np.int64)
+    batch_bound = np.empty(ROUND)
+    while position < len(order):
         limit = min(upper[k - 1], best[k - 1])
         count = 0
-        while position < len(rows) and count < size:
+        while position < len(order) and count < size:
             at = order[position]
-            if ordered and bound[at] > limit:
-                position = len(rows)
+            if bound[at] > limit:
+                position = len(order)
                 break
-            if bound[at] <= limit and bound[at] < np.inf and not _contains(done, rows[at]):
+            if not _contains(done, rows[at]):
                 batch[count], batch_bound[count] = rows[at], bound[at]
                 count += 1
             position += 1
         _round(batch[:count], batch_bound[:count], how, found)
         built += count
-        size = min(2 * size, most)
+        size = min(2 * size, ROUND)
     return built
+
+
+@njit(cache=True)
+def _one(row, bound, how, found):
+    """Evaluate one candidate in the calling thread: its upper bound, then its distance within the
+    limit that leaves, into the top k."""
+    points, project, query, stroke, summary, partial = how
+    original, upper, best, best_window = found
+    k = len(best)
+    curve = candidate_curve(points, row, project, query, len(stroke))
+    aligned = _aligned(stroke, curve, summary[11], partial)
+    _push(upper, aligned)
+    limit = min(upper[k - 1], best[k - 1])
+    if aligned < np.inf and bound <= limit:
+        _insert(best, best_window, frechet_squared(stroke, curve, limit, partial), original[row])
 
 
 @njit(cache=True)
