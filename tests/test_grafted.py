@@ -59,6 +59,12 @@ def best_k(distances: np.ndarray, k: int) -> tuple[list[int], np.ndarray]:
     return order, distances[order]
 
 
+def graftable(db, body: str, rng) -> str:
+    """A random window at least as long as window ``body``: a limb covers the body's frames."""
+    frames = db.window_frames[db.window_index(body)]
+    return db.window_ids[rng.choice(np.flatnonzero(db.window_frames >= frames))]
+
+
 def drawn(path: np.ndarray, camera: Camera, rng) -> np.ndarray:
     """A casual stroke over ``path`` as ``camera`` shows it: fewer points, a shaky hand."""
     pixels = camera.project(path)[0][:: rng.integers(2, 6)]
@@ -115,23 +121,29 @@ def test_paths_are_the_composites_on_the_default_database(db):
                for _ in range(len(LIMBS))]
     two_chosen = designs[0].with_limb("head", db.window_ids[17]).with_limb("right_foot", db.window_ids[4000])
     for limb, design in [*zip(LIMBS, designs), ("left_hand", two_chosen), ("left_foot", two_chosen)]:
-        target = db.window_ids[rng.integers(db.n_windows)]
+        target = graftable(db, design.global_window, rng)
         points = drawn(limb_path(db, design.with_limb(limb, target), limb), camera, rng)
         matches = query_local(db, limb, points, camera, design=design)
-        assert len(matches) == 5 and left_out(db, limb, design).windows == 0
+        # One rig for every clip: only windows shorter than the body are left out (short clips').
+        shorter = db.window_frames < db.window_frames[db.window_index(design.global_window)]
+        assert len(matches) == 5 and left_out(db, limb, design).windows == shorter.sum()
         for m in matches:
             composed = limb_path(db, design.with_limb(limb, m.window), limb)
             np.testing.assert_allclose(m.path, composed, atol=1e-4)
             np.testing.assert_allclose(m.polyline, camera.project(composed)[0], atol=1e-2)
         # Brute force over every window's grafted path (a sample of them checked against compose).
         grafted = grafted_candidates(db, design, limb).candidates
-        paths = grafted.points[grafted.row_of].astype(float)
-        for w in rng.integers(db.n_windows, size=8):
-            np.testing.assert_allclose(paths[w], limb_path(db, design.with_limb(limb, db.window_ids[w]), limb),
-                                       atol=1e-4)
+        kept = np.flatnonzero(~shorter)
+        assert np.all(grafted.row_of[kept] >= 0) and np.all(grafted.row_of[shorter] == -1)
+        paths = grafted.points[grafted.row_of[kept]].astype(float)
+        for i in rng.integers(len(kept), size=8):
+            composed = limb_path(db, design.with_limb(limb, db.window_ids[kept[i]]), limb)
+            np.testing.assert_allclose(paths[i], composed, atol=1e-4)
         stroke = resample(clean_stroke(points), N)
         pixels = camera.project(paths.reshape(-1, 3))[0].reshape(len(paths), -1, 2)
-        windows, distances = best_k(np.array([frechet(stroke, resample(p, N)) for p in pixels]), 5)
+        distances = np.full(db.n_windows, np.inf)
+        distances[kept] = [frechet(stroke, resample(p, N)) for p in pixels]
+        windows, distances = best_k(distances, 5)
         assert [m.window for m in matches] == [db.window_ids[w] for w in windows]
         np.testing.assert_allclose([m.distance for m in matches], distances, rtol=1e-9)
 
@@ -141,7 +153,7 @@ def test_a_noise_free_stroke_of_the_grafted_path_finds_its_window_first(db):
     camera = local_camera(2.5, -0.6, 0.3, 800, 600)
     for limb in LIMBS:
         design = Design(db.window_ids[rng.integers(db.n_windows)])
-        target = db.window_ids[rng.integers(db.n_windows)]
+        target = graftable(db, design.global_window, rng)
         points = camera.project(limb_path(db, design.with_limb(limb, target), limb))[0]
         best = query_local(db, limb, points, camera, k=1, design=design)[0]
         # Windows can share a path (overlapping strides of a still pose): the best is at distance ~0.
@@ -153,9 +165,9 @@ def test_a_grafted_leg_keeps_the_bodys_floor_contact(db):
     checked = 0
     for _ in range(12):
         body = db.window_ids[rng.integers(db.n_windows)]
-        limbs = {"left_foot": db.window_ids[rng.integers(db.n_windows)]}
+        limbs = {"left_foot": graftable(db, body, rng)}
         if rng.random() < 0.5:
-            limbs["right_foot"] = db.window_ids[rng.integers(db.n_windows)]
+            limbs["right_foot"] = graftable(db, body, rng)
         design = Design(body, limbs=limbs)
         profile = db.profile_of(db.window_index(body))
         own = lowest_foot(db.window_motion(db.window_index(body)), profile)
@@ -173,7 +185,7 @@ def test_one_stage_paths_are_the_composites_world_paths(db):
     design = Design(db.window_ids[1234], {"translation": [0.5, 0.0, -0.3], "yaw": 0.4},
                     {"right_foot": db.window_ids[321]})
     for limb in ("left_hand", "left_foot"):
-        target = db.window_ids[rng.integers(db.n_windows)]
+        target = graftable(db, design.global_window, rng)
         points = drawn(limb_path(db, design.with_limb(limb, target), limb, "world"), camera, rng)
         matches = query_one_stage_limb(db, limb, points, camera, design=design)
         assert matches and all(m.placement == design.placement for m in matches)

@@ -14,14 +14,17 @@ from dualmotion.motion.motion import Motion
 
 
 def compose(db: Database, design: Design) -> Motion:
-    """The design's motion: ``L`` frames of the placed body, each chosen limb from its window.
+    """The design's motion: the placed body window's frames, each chosen limb from its window.
 
     The body keeps its root trajectory and every joint outside the replaced
     chains; each chain (``profile.chain(limb)``) takes its window's local
     rotations frame by frame, joint for joint by role when the window has
     another skeleton. A grafted leg keeps the body's floor contact
-    (:mod:`~dualmotion.compose.floor_contact`). Windows whose chains'
-    roles differ from the body's raise :class:`CompositionError` naming both.
+    (:mod:`~dualmotion.compose.floor_contact`). A limb covers the body's
+    frames, its window's first ones: a body window of a short clip takes
+    the start of a longer limb window, and a limb window shorter than the
+    body raises :class:`CompositionError`, as do windows whose chains'
+    roles differ from the body's, naming both.
 
     >>> db = Database.open_default()                                               # doctest: +SKIP
     >>> motion = compose(db, Design("02_01@0", limbs={"left_hand": "14_02@120"}))  # doctest: +SKIP
@@ -47,7 +50,12 @@ def assemble(db: Database, design: Design) -> tuple[Motion, Motion]:
             raise CompositionError(
                 f"cannot graft the {limb} of {window} onto {design.global_window}: the {limb} chain of "
                 f"{_skeleton_source(db, w)} and that of {_skeleton_source(db, g)} differ in joints or roles")
-        motion = graft(motion, db.window_motion(w), profile.chain(limb), donor_profile.chain(limb))
+        donor = db.window_motion(w)
+        if donor.n_frames < body.n_frames:
+            raise CompositionError(
+                f"cannot graft the {limb} of {window} onto {design.global_window}: the {limb} window is "
+                f"{donor.n_frames} frames, shorter than the body's {body.n_frames}")
+        motion = graft(motion, donor.window(0, body.n_frames), profile.chain(limb), donor_profile.chain(limb))
     picks = "".join(f" + {limb} {window}" for limb, window in design.limbs.items())
     return body, replace(motion, name=f"{design.global_window}{picks}")
 

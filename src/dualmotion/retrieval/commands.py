@@ -103,12 +103,14 @@ def run_trajectory(args: argparse.Namespace) -> None:
     points, camera = load_stroke(args.stroke_camera)
     db = _database(args)
     w = db.window_index(args.window)
+    # A short clip's window lists some frames twice: each real frame once.
+    real = np.unique(db.window_rows()[w], return_index=True)[1]
     if args.stage == "global":
         start = np.zeros(3) if points is None else camera.unproject_to_ground(points[:1])[0]
-        path = db.global_trajectories()[w].astype(float)
+        path = db.global_trajectories()[w][real].astype(float)
         world = np.column_stack([path[:, 0] + start[0], np.zeros(len(path)), path[:, 1] + start[2]])
     elif (design := _design(args)) is None:
-        world = db.limb_trajectories(_limb(args))[w].astype(float)
+        world = db.limb_trajectories(_limb(args))[w][real].astype(float)
     else:
         limb = _limb(args)
         body = design.without_limb(limb)

@@ -101,7 +101,8 @@ def _build(db, design: Design, limb: str, frame: str) -> Grafted:
     R = Rotation.from_quat(world[:, parent]).as_matrix()
     vectors, skeletons = chain_vectors(db, g, limb)
     clip_skeleton = np.array([clip.skeleton for clip in db.clips])
-    windows = np.flatnonzero(np.isin(clip_skeleton[db.window_clip], skeletons))
+    # A limb covers the body's frames: a window shorter than the body (a short clip's) cannot.
+    windows = np.flatnonzero(np.isin(clip_skeleton[db.window_clip], skeletons) & (db.window_frames >= len(P)))
     first = np.array([clip.frame_offset for clip in db.clips], np.int64)[db.window_clip[windows]] \
         + db.window_start[windows]
     L = len(P)
@@ -125,7 +126,7 @@ def _build(db, design: Design, limb: str, frame: str) -> Grafted:
     ends = [A[t] + vectors[first + t, which].astype(float) @ B[t].T for t in (0, L - 1)]
     order = kd_order(np.hstack(ends))
     points, features = _paths(first[order], A, B, vectors, which, lift, feet, P, R, rest_low, body_low)
-    return Grafted(in_leaves(points, features, windows[order], db.n_windows), _left_out(db, windows, limb, g))
+    return Grafted(in_leaves(points, features, windows[order], db.n_windows), _left_out(db, windows, limb, g, L))
 
 
 @njit(parallel=True, cache=True)
@@ -161,16 +162,29 @@ def _paths(first, A, B, vectors, which, lift, feet, P, R, rest_low, body_low):
     return points, features
 
 
-def _left_out(db, windows: np.ndarray, limb: str, g: int) -> LeftOut:
+def _left_out(db, windows: np.ndarray, limb: str, g: int, frames: int) -> LeftOut:
+    """Why the windows not in ``windows`` are left out of a query on window ``g``'s skeleton, ``frames`` long."""
     missing = db.n_windows - len(windows)
     if not missing:
         return LeftOut(0, "")
+
+    def sample(names: set[str]) -> str:
+        names = sorted(names)
+        return ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+
     out = np.setdiff1d(np.arange(db.n_windows), windows)
-    skeletons = sorted({db.clips[int(c)].source for c in np.unique(db.window_clip[out])})
-    sample = ", ".join(skeletons[:3]) + (f" and {len(skeletons) - 3} more" if len(skeletons) > 3 else "")
+    short = out[db.window_frames[out] < frames]
+    other = np.setdiff1d(out, short)  # long enough, so left out for their chain
     body = db.clips[int(db.window_clip[g])].source
-    return LeftOut(missing, f"{missing} windows have a {limb} chain whose joints or roles differ from the "
-                            f"body's ({body}), so they cannot be grafted onto it: clips from {sample}")
+    reasons = []
+    if len(other):
+        reasons.append(f"{len(other)} windows have a {limb} chain whose joints or roles differ from the "
+                       f"body's ({body}), so they cannot be grafted onto it: clips from "
+                       + sample({db.clips[int(c)].source for c in db.window_clip[other]}))
+    if len(short):
+        reasons.append(f"{len(short)} windows are shorter than the body's {frames} frames, so their {limb} "
+                       f"cannot cover it: clips " + sample({db.clips[int(c)].id for c in db.window_clip[short]}))
+    return LeftOut(missing, "; ".join(reasons))
 
 
 def _placement_key(placement) -> tuple:

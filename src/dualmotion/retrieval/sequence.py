@@ -145,10 +145,13 @@ def _part_options(db, part: np.ndarray, candidates: int) -> list[_Option]:
 
 
 def _frame_arcs(db, windows: np.ndarray) -> list[np.ndarray]:
-    """Per window, the cumulative ground arc length of its centre of mass at each frame."""
-    rows = np.array([_row(db, w) for w in windows.tolist()], np.int64)[:, None] + np.arange(db.window_length)
-    steps = np.linalg.norm(np.diff(np.asarray(db.com[rows], float)[..., [0, 2]], axis=1), axis=2)
-    return [np.concatenate([[0.0], np.cumsum(s)]) for s in steps]
+    """Per window, the cumulative ground arc length of its centre of mass at each of its real frames."""
+    arcs = []
+    for w in windows.tolist():
+        first = _row(db, w)
+        path = np.asarray(db.com[first:first + int(db.window_frames[w])], float)[:, [0, 2]]
+        arcs.append(np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))]))
+    return arcs
 
 
 def transition_costs(db, previous: list[_Option], following: list[_Option]) -> np.ndarray:
@@ -242,5 +245,6 @@ def _sequence_matches(db, options: list[list[_Option]], ranked, bound: float, ca
 
 def _whole_window(db, match) -> SequenceMatch:
     """A global match as a one-segment sequence: its whole window, placed where the match says."""
-    segment = Segment(match.clip, match.start, match.start + db.window_length, match.placement)
+    segment = Segment(match.clip, match.start, match.start + int(db.window_frames[db.window_index(match.window)]),
+                      match.placement)
     return SequenceMatch([segment], match.distance, match.polyline, np.inf)

@@ -5,7 +5,7 @@ the character should go", so it should look like someone waiting to be told
 where to go: upright, still, arms down, turned toward the viewer. Among the
 most upright tenth of windows (head highest above the centre of mass), the
 first frame of the stillest window (least centre-of-mass travel plus head
-and hand movement in the body frame) whose hands hang down and that faces
+and hand movement in the body frame, per frame) whose hands hang down and that faces
 the page's default camera. A database with no such window still gets a
 standing person: arms down counts before facing, facing before stillness.
 
@@ -77,6 +77,7 @@ def rest_window(db: Database) -> int:
     movement = path_lengths(db.global_trajectories())
     for limb in LIMBS:
         movement = movement + path_lengths(db.limb_trajectories(limb))
+    movement = movement / db.window_frames  # per frame: a short clip's window is not stiller for being short
     first = db.window_rows()[:, 0]
     head_height = db.limbs[first, LIMBS.index("head"), 1]
     upright = np.flatnonzero(head_height >= np.quantile(head_height, 1 - UPRIGHT_SHARE))
