@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from dualmotion.sketch.camera import project_point
-from dualmotion.sketch.stroke import resample
+from dualmotion.sketch.stroke import resample_along
 from dualmotion.retrieval.turn import prefix_heading, turn_ground, wrap
 
 
@@ -39,12 +39,17 @@ def candidate_curve(points, w, project, query, n):
     if project:
         m = query[:16].reshape((4, 4))
         pixels = np.empty((length, 2))
+        # Arc length as the points are made, with resample()'s arithmetic: one pass, same curve.
+        cumulative = np.zeros(length)
         for t in range(length):
             x, y, z = point3(points, w, t)
             pixels[t, 0], pixels[t, 1], cw = project_point(m, query[16], query[17], x, y, z)
             if cw <= 0:
                 return np.empty((0, 2))
-        return resample(pixels, n)
+            if t:
+                dx, dy = pixels[t, 0] - pixels[t - 1, 0], pixels[t, 1] - pixels[t - 1, 1]
+                cumulative[t] = cumulative[t - 1] + np.sqrt(dx * dx + dy * dy)
+        return resample_along(pixels, cumulative, n)
     yaw = ground_yaw(points[w], query)
     curve = np.empty((length, 2))
     for t in range(length):

@@ -53,7 +53,6 @@ def resample(polyline: np.ndarray, n: int) -> np.ndarray:
     [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [1.0, 2.0]]
     """
     m, dims = polyline.shape
-    out = np.empty((n, dims))
     cumulative = np.zeros(m)
     for i in range(1, m):
         step = 0.0
@@ -61,6 +60,15 @@ def resample(polyline: np.ndarray, n: int) -> np.ndarray:
             delta = polyline[i, d] - polyline[i - 1, d]
             step += delta * delta
         cumulative[i] = cumulative[i - 1] + np.sqrt(step)
+    return resample_along(polyline, cumulative, n)
+
+
+@njit(cache=True)
+def resample_along(polyline: np.ndarray, cumulative: np.ndarray, n: int) -> np.ndarray:
+    """:func:`resample` given the arc length ``cumulative (M,)`` at each point, for a caller that
+    measured it as it made the points (the search, projecting candidates)."""
+    m, dims = polyline.shape
+    out = np.empty((n, dims))
     total = cumulative[m - 1]
     segment = 0
     for k in range(n):
