@@ -2,13 +2,14 @@
 
 Each recipe names its clips by their CMU descriptions (as
 ``cmu-clip-descriptions.tsv`` words them), so the references follow the
-database they are drawn from rather than fixed window ids. Within the clips
-a description matches, the body is the window whose centre of mass travels
-furthest over the ground (a clear path to draw); the limb is, among the
-``SHORTLIST`` windows whose limb travels furthest relative to the body in
-their own clip, the one that, grafted onto that body, moves the limb
-furthest relative to the body (a movement worth drawing, as the user will
-see it). Ties go to the earlier window.
+database they are drawn from rather than fixed window ids. Among the whole
+windows (``window_length`` frames, the length designs are measured over) of
+the clips a description matches, the body is the window whose centre of
+mass travels furthest over the ground (a clear path to draw); the limb is,
+among the ``SHORTLIST`` windows whose limb travels furthest relative to
+the body in their own clip, the one that, grafted onto that body, moves
+the limb furthest relative to the body (a movement worth drawing, as the
+user will see it). Ties go to the earlier window.
 
 >>> refs = build_references(Database.open_default())       # doctest: +SKIP
 >>> refs[0].recipe.title, refs[0].design.global_window    # doctest: +SKIP
@@ -95,9 +96,10 @@ def build_references(db: Database, recipes: tuple[Recipe, ...] = RECIPES) -> lis
 
 
 def _described(db: Database, description: str) -> np.ndarray:
-    """Windows of the clips described exactly ``description`` (case aside)."""
+    """Whole windows (``window_length`` frames, none of a short clip) of the clips described exactly
+    ``description`` (case aside)."""
     clips = [c for c, clip in enumerate(db.clips) if clip.description.lower() == description.lower()]
-    windows = np.flatnonzero(np.isin(db.window_clip, clips))
+    windows = np.flatnonzero(np.isin(db.window_clip, clips) & (db.window_frames == db.window_length))
     if not len(windows):
         raise DatabaseError(f"the study needs a clip described {description!r} at least {db.window_length} "
                             f"frames long; {db.path} has none")

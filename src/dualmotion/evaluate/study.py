@@ -20,7 +20,9 @@ the first, and the user taps another when it looks closer):
   (``query_one_stage_limb`` on the chosen, placed body).
 
 Each design is composed and compared with the reference by the three
-metrics of :mod:`~dualmotion.evaluate.metrics`; each query also records
+metrics of :mod:`~dualmotion.evaluate.metrics` (a design on the body of a
+clip shorter than a window, which ends before its reference does, stands
+in its last pose for the rest); each query also records
 whether the reference's true window came first, or among the first five.
 
 >>> db = Database.open_default()                                           # doctest: +SKIP
@@ -29,7 +31,7 @@ whether the reference's true window came first, or among the first five.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from rich.console import Console
@@ -41,6 +43,7 @@ from dualmotion.evaluate.metrics import motion_errors
 from dualmotion.evaluate.references import Reference
 from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke, pick_shadow
 from dualmotion.evaluate.user_cameras import global_camera, user_local_camera
+from dualmotion.motion.motion import Motion
 from dualmotion.retrieval import Match, query_global, query_local, query_one_stage_limb
 from dualmotion.sketch import Camera
 
@@ -109,12 +112,19 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
         # What the same stroke finds on the reference's own body: the part of a miss the body explains.
         on_truth = query(Design(reference.design.global_window, reference.design.placement))
         design = Design(body.window, body.placement, {reference.limb: limb.window})
-        errors = motion_errors(compose(db, design), reference.motion)
+        errors = motion_errors(_held(compose(db, design), reference.motion.n_frames), reference.motion)
         trials.append(Trial(reference.name, user, interface, body.window, limb.window,
                             _rank(bodies, reference.design.global_window), _rank(limbs, reference.limb_window),
                             _near_rank(limbs, reference.limb_window), _rank(on_truth, reference.limb_window),
                             errors.euler_mse, errors.geodesic_deg, errors.position_m))
     return trials
+
+
+def _held(motion: Motion, frames: int) -> Motion:
+    """``motion`` standing in its last pose until it is ``frames`` frames long."""
+    extra = max(0, frames - motion.n_frames)
+    return replace(motion, translations=np.concatenate([motion.translations, motion.translations[[-1] * extra]]),
+                   rotations=np.concatenate([motion.rotations, motion.rotations[[-1] * extra]]))
 
 
 def _stroke(camera: Camera, path: np.ndarray, rng: np.random.Generator, noise: NoiseModel) -> np.ndarray:
