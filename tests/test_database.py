@@ -304,12 +304,17 @@ def test_the_shipped_default_database_matches_its_build_record():
     assert sha256(DEFAULT_PATH) == record["sha256"]
     args = build_parser().parse_args(shlex.split(record["command"])[1:])
     assert [str(s) for s in args.sources] == record["sources"] and str(args.descriptions) == record["descriptions"]
-    assert (args.fps, args.window, args.stride) == (record["fps"], record["window"], record["stride"])
+    assert (args.fps, args.window, args.stride, args.shortest) == (record["fps"], record["window"], record["stride"],
+                                                                   record["shortest"])
     db = Database.open_default()
-    assert (db.fps, db.window_length, db.stride) == (record["fps"], record["window"], record["stride"])
+    assert (db.fps, db.window_length, db.stride, db.shortest) == (record["fps"], record["window"], record["stride"],
+                                                                  record["shortest"])
     assert db.sources == record["sources"]
     assert len(db.clips) == record["clips"] and db.n_windows == record["windows"]
     assert db.com.shape[0] == record["frames"]
-    assert record["source_clips"] == 245 == record["clips"] + len(record["left_out_shorter_than_a_window"])
-    assert {c.id for c in db.clips}.isdisjoint(record["left_out_shorter_than_a_window"])
+    # Every clip of at least a second: all 245, the 91 shorter than a window with one window each.
+    assert record["source_clips"] == 245 == record["clips"] and record["left_out_shorter_than_shortest"] == []
+    short = [c.id for c in db.clips if c.frames < db.window_length]
+    assert short == record["one_window_shorter_than_a_window"] and len(short) == 91
+    assert db.n_windows == 6669 + 91
     assert len(db.skeletons) == 13 and all(c.description for c in db.clips)

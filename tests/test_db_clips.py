@@ -37,7 +37,8 @@ def test_the_table_names_each_clip_and_says_when_nothing_matches(capsys, db):
     table = capsys.readouterr().out.splitlines()
     assert table[0].split() == ["clip", "frames", "seconds", "windows", "description"]
     assert table[1].split() == ["16_11", "134", "4.5", "4:", "16_11@0", "…", "@30", "walk,", "veer", "left"]
-    assert table[-1].startswith(f"2 of {len(db.clips)} clips")
+    assert table[3].split() == ["16_23", "75", "2.5", "1:", "16_23@0", "(all", "of", "it)", "walk,", "veer", "left"]
+    assert table[-1].startswith(f"7 of {len(db.clips)} clips")  # walks and runs, five shorter than a window
     assert main(["db", "clips", "--grep", "moonwalk on mars"]) == 0
     assert "no clip of" in capsys.readouterr().out
 

@@ -128,7 +128,7 @@ def clip_rows(db: Database, grep: str | None = None) -> list[dict]:
     (``window_frames``: the window length, or all of a clip shorter than a window).
 
     >>> [r["id"] for r in clip_rows(Database.open_default(), "veer left")]  # doctest: +SKIP
-    ['16_11', '16_12']
+    ['16_11', '16_12', '16_23', '16_24', '16_37', '16_38', '16_48']
     """
     needle = (grep or "").casefold()
     windows = [[] for _ in db.clips]
