@@ -4,12 +4,11 @@ written as BVH or glTF."""
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from dualmotion.compose.compose import compose
 from dualmotion.compose.design import Design
-from dualmotion.compose.sequence import compose_sequence, read_design
+from dualmotion.compose.sequence_design import compose_design, load_sequence_design
 from dualmotion.database import LIMBS, open_database
 from dualmotion.errors import CompositionError
 from dualmotion.io.save import output_writer
@@ -26,7 +25,9 @@ def register(subparsers) -> None:
                         help="the window that gives the body and its path")
     parser.add_argument("--design", type=Path, metavar="DESIGN.json",
                         help='instead of --global: a sequence of clip segments, {"segments": [{"clip", "start", '
-                             '"stop", "placement"}, ...], "limbs": {}}, as dualmotion query --sequence prints them')
+                             '"stop", "placement"}, ...], "limbs": {LIMB: [{"window", "at", "frames"?}, ...]}}, '
+                             'as dualmotion query --sequence prints them (limb pieces graft a window\'s limb '
+                             'onto design frames at .. at + frames - 1)')
     for limb in LIMBS:
         parser.add_argument(f"--{limb.replace('_', '-')}", dest=limb, metavar="CLIP@START",
                             help=f"the window whose {limb.replace('_', ' ')} chain replaces the body's")
@@ -45,17 +46,9 @@ def run(args: argparse.Namespace) -> None:
         raise CompositionError("limbs (--left-hand, ...) go with --global; a --design gives its own \"limbs\"")
     db = open_database(args.db)
     if args.design is not None:
-        motion = compose_sequence(db, read_design(_json(args.design), str(args.design)))
+        motion = compose_design(db, load_sequence_design(args.design), str(args.design))
     else:
         motion = compose(db, Design(args.global_window, limbs=limbs))
     write(motion, args.output)
     print(f"wrote {args.output}: {motion.n_frames} frames at {motion.fps:g} fps ({motion.name})")
 
-
-def _json(path: Path):
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except OSError as error:
-        raise CompositionError(f"{path}: cannot read the design ({error.strerror or error})") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise CompositionError(f"{path}: not a JSON design ({error})") from None

@@ -49,18 +49,16 @@ class Segment:
 
 def read_design(data, where: str) -> list[Segment]:
     """The segments of a sequence design, ``{"segments": [{"clip", "start", "stop", "placement"}, ...],
-    "limbs": {}}`` (other keys, such as a query answer's ``distance`` and ``polyline``, are ignored),
-    or CompositionError naming ``where`` and what is wrong.
+    "limbs": {...}}`` (other keys, such as a query answer's ``distance`` and ``polyline``, are ignored;
+    the limbs are :func:`~dualmotion.compose.sequence_design.read_sequence_design`'s), or
+    CompositionError naming ``where`` and what is wrong.
 
     >>> read_design(json.load(open("design.json")), "design.json")[0].clip  # doctest: +SKIP
     '16_15'
     """
     if not isinstance(data, Mapping) or not isinstance(data.get("segments"), list) or not data["segments"]:
         raise CompositionError(f'{where}: a sequence design is {{"segments": [{{"clip", "start", "stop", '
-                               f'"placement"}}, ...], "limbs": {{}}}} with at least one segment')
-    if data.get("limbs"):
-        raise CompositionError(f"{where}: grafting limbs onto a sequence of segments is not supported yet; "
-                               'give "limbs": {} (or graft onto one window with --global)')
+                               f'"placement"}}, ...], "limbs": {{...}}}} with at least one segment')
     segments = []
     for i, s in enumerate(data["segments"]):
         if not isinstance(s, Mapping) or set(s) != {"clip", "start", "stop", "placement"}:

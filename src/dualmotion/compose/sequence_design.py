@@ -1,0 +1,108 @@
+"""A sequence design as data, and its motion: clip segments joined, then limbs grafted over the whole of it.
+
+The JSON form (``dualmotion compose --design``, ``POST /api/compose/sequence``)::
+
+    {"segments": [{"clip": "16_15", "start": 0, "stop": 88, "placement": {"translation": [0, 0, 0], "yaw": 0}},
+                  {"clip": "09_12", "start": 10, "stop": 95, "placement": {...}}],
+     "limbs": {"left_hand": [{"window": "14_02@10", "at": 60}, {"window": "15_04@30", "at": 100, "frames": 73}]}}
+
+Design frames are the joined segments' frames, counted from 0 (here 0 to
+172). Each limb's pieces are :mod:`~dualmotion.compose.pieces`'; ``"limbs":
+{}`` is the body alone, as the sequence query prints it.
+
+>>> design = read_sequence_design(json.load(open("design.json")), "design.json")  # doctest: +SKIP
+>>> write_bvh(compose_design(db, design), "long.bvh")                              # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from dualmotion.compose.design import FEET, require_limb
+from dualmotion.compose.floor_contact import floor_lift, lifted, lowest_foot
+from dualmotion.compose.pieces import Piece, check_pieces, graft_pieces, read_pieces
+from dualmotion.compose.sequence import Segment, compose_sequence, read_design
+from dualmotion.errors import CompositionError
+from dualmotion.motion.motion import Motion
+from dualmotion.motion.profile import SkeletonProfile
+
+
+@dataclass(frozen=True)
+class SequenceDesign:
+    """Segments joined one after another and, per limb, pieces grafted over them."""
+
+    segments: tuple[Segment, ...]
+    limbs: Mapping[str, tuple[Piece, ...]] = field(default_factory=dict)
+
+    def with_pieces(self, limb: str, pieces) -> SequenceDesign:
+        """``limb`` given ``pieces`` (none: the body's own movement)."""
+        others = {k: v for k, v in self.limbs.items() if k != limb}
+        return replace(self, limbs={**others, **({require_limb(limb): tuple(pieces)} if pieces else {})})
+
+    def to_json(self) -> dict:
+        return {"segments": [s.to_json() for s in self.segments],
+                "limbs": {limb: [p.to_json() for p in pieces] for limb, pieces in self.limbs.items()}}
+
+
+def read_sequence_design(data, where: str) -> SequenceDesign:
+    """A sequence design from JSON (module docstring; other keys, such as a query answer's ``distance``,
+    are ignored), or CompositionError naming ``where`` and what is wrong. How its pieces fit the
+    segments is checked when it is composed."""
+    segments = read_design(data, where)
+    limbs = data.get("limbs", {})
+    if not isinstance(limbs, Mapping):
+        raise CompositionError(f'{where}: "limbs" maps a limb to its pieces, got {limbs!r}')
+    for limb in limbs:
+        try:
+            require_limb(limb)
+        except CompositionError as error:
+            raise CompositionError(f'{where}: "limbs": {error}') from None
+    return SequenceDesign(tuple(segments), {limb: read_pieces(p, limb, where) for limb, p in limbs.items() if p})
+
+
+def load_sequence_design(path: Path) -> SequenceDesign:
+    """:func:`read_sequence_design` of a JSON file, or CompositionError naming it."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as error:
+        raise CompositionError(f"{path}: cannot read the design ({error.strerror or error})") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise CompositionError(f"{path}: not a JSON design ({error})") from None
+    return read_sequence_design(data, str(path))
+
+
+def compose_design(db, design: SequenceDesign, where: str = "design") -> Motion:
+    """The design's motion: its segments joined (:func:`~dualmotion.compose.sequence.compose_sequence`),
+    each limb's pieces grafted on, and, when a leg is grafted, the body's floor contact kept
+    (:mod:`~dualmotion.compose.floor_contact`). CompositionError names a piece that does not fit.
+
+    >>> compose_design(db, SequenceDesign(segments, {"left_hand": (Piece("14_02@10", 60),)})).n_frames  # doctest: +SKIP
+    """
+    body = compose_sequence(db, design.segments)
+    profile = sequence_profile(db, design)
+    motion = graft_limbs(db, body, profile, design.limbs, where)
+    if FEET & design.limbs.keys():
+        motion = lifted(motion, floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile)))
+    return motion
+
+
+def graft_limbs(db, body: Motion, profile: SkeletonProfile, limbs: Mapping[str, tuple[Piece, ...]],
+                where: str = "design") -> Motion:
+    """``body`` (joined segments) with each limb's pieces grafted, before the floor lift."""
+    motion = body
+    for limb, pieces in limbs.items():
+        spans = check_pieces(db, profile, limb, pieces, body.n_frames, where)
+        motion = graft_pieces(db, motion, profile, limb, spans)
+    picks = "".join(f" + {limb} {', '.join(p.window for p in pieces)}" for limb, pieces in limbs.items())
+    return replace(motion, name=body.name + picks)
+
+
+def sequence_profile(db, design: SequenceDesign) -> SkeletonProfile:
+    """The skeleton profile every segment of ``design`` moves: its first clip's."""
+    clip = next((c for c in db.clips if c.id == design.segments[0].clip), None)
+    if clip is None:
+        raise CompositionError(f"segment of unknown clip {design.segments[0].clip!r}: the database has no such clip")
+    return db.profiles[clip.skeleton]
