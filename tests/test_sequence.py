@@ -11,6 +11,7 @@ from scipy.spatial.transform import Rotation
 
 from dualmotion.cli import main
 from dualmotion.compose.sequence import compose_sequence, read_design
+from dualmotion.compose.sequence_design import read_sequence_design
 from dualmotion.compose.transition import BLEND
 from dualmotion.errors import CompositionError
 from dualmotion.evaluate.simulated_user import NoiseModel, draw_stroke
@@ -140,7 +141,7 @@ def test_the_cli_prints_sequences_and_composes_one_as_a_design(db, best, camera,
     expected = compose_sequence(db, read_design(printed[0], "design"))
     np.testing.assert_allclose(read_bvh(out).global_positions(), expected.global_positions(), atol=1e-4)
     assert main(["query", "--stage", "local", "--limb", "head", "--sequence", "--stroke", str(stroke_file)]) == 1
-    assert "--sequence is for --stage global" in capsys.readouterr().err
+    assert "--stage local --sequence needs --design" in capsys.readouterr().err
     assert main(["compose", "--design", str(design), "--global", "16_15@0", "-o", str(out)]) == 1
     assert "one of them" in capsys.readouterr().err
 
@@ -162,9 +163,9 @@ def test_bad_sequence_designs_are_refused_naming_what_is_wrong():
                         "placement"),
                        ({"segments": [{"clip": "a", "start": 0, "stop": 9,
                                        "placement": {"translation": [0, 0, 0], "yaw": 0}}],
-                         "limbs": {"head": "x@0"}}, "not supported yet")):
+                         "limbs": {"head": "x@0"}}, "maps head to a list of pieces")):
         with pytest.raises(CompositionError, match=words):
-            read_design(bad, "d.json")
+            read_sequence_design(bad, "d.json")
 
 
 def test_the_api_offers_the_same(db, best, camera, tmp_path):

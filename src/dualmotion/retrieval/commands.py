@@ -21,6 +21,8 @@ from dualmotion.errors import CameraError, CompositionError, DatabaseError, Dual
 from dualmotion.motion.body_paths import body_paths
 from dualmotion.sketch.camera import Camera
 from dualmotion.retrieval.queries import SPACES, left_out, query_global, query_local
+from dualmotion.compose.sequence_design import load_sequence_design
+from dualmotion.retrieval.limb_sequence import query_limb_sequence
 from dualmotion.retrieval.sequence import query_sequence
 from dualmotion.sketch.stroke import clean_stroke
 
@@ -39,7 +41,14 @@ def register(subparsers) -> None:
     query.add_argument("-k", type=int, default=5, help="how many matches (default: 5)")
     query.add_argument("--sequence", action="store_true",
                        help="global stage: match a long stroke with a sequence of clip segments, each joined to "
-                            "the one before (a stroke one window covers gives one-segment sequences)")
+                            "the one before (a stroke one window covers gives one-segment sequences); local stage, "
+                            "with --limb and --design: a sequence of that limb's pieces over the design")
+    query.add_argument("--design", type=Path, metavar="DESIGN.json",
+                       help="local stage with --sequence: the sequence design the limb is grafted onto, as "
+                            "dualmotion compose --design takes it")
+    query.add_argument("--span", metavar="FIRST:STOP",
+                       help="with --design: the design frames the limb's stroke covers, STOP exclusive "
+                            "(default: all of them)")
     query.add_argument("--partial", action="store_true",
                        help="match the stroke to the best beginning of each trajectory (a stroke being drawn)")
     query.add_argument("--stroke", type=Path, required=True, metavar="STROKE.json",
@@ -76,9 +85,18 @@ def run_query(args: argparse.Namespace) -> None:
         raise StrokeError(f"{args.stroke}: a query needs \"points\"")
     db = _database(args)
     design = _design(args)
+    if args.design is not None and not (args.sequence and args.stage == "local"):
+        raise CompositionError("--design is for --stage local --sequence: a limb's pieces over a sequence design")
+    if args.sequence and args.stage == "local":
+        if args.design is None or design is not None:
+            raise StrokeError("--stage local --sequence needs --design DESIGN.json (a sequence design), "
+                              "not --body: the limb's pieces are matched over it")
+        _print_sequences(args, query_limb_sequence(db, _limb(args), points, camera, load_sequence_design(args.design),
+                                                   span=_span(args.span), k=args.k), limb=True)
+        return
+    if args.span is not None:
+        raise StrokeError("--span goes with --stage local --sequence --design")
     if args.sequence:
-        if args.stage != "global":
-            raise StrokeError("--sequence is for --stage global: a sequence follows the body's path")
         _print_sequences(args, query_sequence(db, points, camera, k=args.k, partial=args.partial))
         return
     if args.stage == "global":
@@ -163,15 +181,29 @@ def _database(args: argparse.Namespace) -> Database:
     return open_database(args.db)
 
 
-def _print_sequences(args: argparse.Namespace, sequences) -> None:
+def _print_sequences(args: argparse.Namespace, sequences, limb: bool = False) -> None:
+    """Clip sequences (cost in metres), or with ``limb`` a limb's pieces over a design (pixels)."""
     if args.json:
         print(json.dumps([s.to_json() for s in sequences]))
         return
-    print(f"{'rank':>4}  {'cost m':>8}  {'frames':>6}  segments")
+    print(f"{'rank':>4}  {'cost ' + ('px' if limb else 'm'):>8}  {'frames':>6}  {'pieces' if limb else 'segments'}")
     for rank, s in enumerate(sequences, 1):
-        frames = sum(segment.stop - segment.start for segment in s.segments)
-        parts = ", ".join(f"{segment.clip}[{segment.start}:{segment.stop}]" for segment in s.segments)
+        if limb:
+            frames = s.span[1] - s.span[0]
+            parts = ", ".join(f"{p.window} at {p.at}" for p in s.pieces)
+        else:
+            frames = sum(segment.stop - segment.start for segment in s.segments)
+            parts = ", ".join(f"{segment.clip}[{segment.start}:{segment.stop}]" for segment in s.segments)
         print(f"{rank:>4}  {s.distance:>8.3f}  {frames:>6}  {parts}{'' if s.exact else '  (within the bound)'}")
+
+
+def _span(given: str | None) -> tuple[int, int] | None:
+    if given is None:
+        return None
+    first, colon, stop = given.partition(":")
+    if not colon or not first.isdigit() or not stop.isdigit():
+        raise StrokeError(f"--span {given!r}: give FIRST:STOP, design frames, for example 60:240")
+    return int(first), int(stop)
 
 
 def _design(args: argparse.Namespace) -> Design | None:

@@ -92,8 +92,21 @@ def grafted_candidates(db, design: Design, limb: str, frame: str = "body") -> Gr
 
 def _build(db, design: Design, limb: str, frame: str) -> Grafted:
     g = db.window_index(design.global_window)
-    profile = db.profile_of(g)
     body, motion = assemble(db, design)
+    return on_body(db, g, body, motion, limb, frame, bool(FEET & design.limbs.keys()))
+
+
+def on_body(db, g: int, body, motion, limb: str, frame: str = "body", legs_grafted: bool = False) -> Grafted:
+    """Every graftable window's ``limb`` path on any composed ``motion`` moving window ``g``'s skeleton (a
+    design's window, or a stretch of a sequence), as :func:`grafted_candidates` gives them: each window's
+    first ``motion.n_frames`` frames. ``body`` is ``motion`` before its own grafted limbs, and
+    ``legs_grafted`` whether those include a leg (the world frame's floor lift reads both).
+
+    >>> stretch = composite.window(100, 184)  # frames 100 to 183 of a sequence, no left hand grafted  # doctest: +SKIP
+    >>> on_body(db, g, stretch, stretch, "left_hand").candidates.points.shape                          # doctest: +SKIP
+    (6669, 84, 3)
+    """
+    profile = db.profile_of(g)
     chain = profile.chain(limb)
     parent = int(profile.skeleton.parents[chain[0]])
     positions, world = forward_kinematics(profile.skeleton.parents, motion.translations, motion.rotations)
@@ -120,7 +133,7 @@ def _build(db, design: Design, limb: str, frame: str) -> Grafted:
             feet = vectors.shape[1] - FEET_FROM
             others = [j for j in foot_joints(profile) if j not in chain]
             rest_low, body_low = positions[:, others, 1].min(axis=1), lowest_foot(body, profile)
-        elif FEET & design.limbs.keys():
+        elif legs_grafted:
             lift = floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile))
     # Leaves of paths that start and end alike, as in every index (the ends' keys leave the lift out).
     ends = [A[t] + vectors[first + t, which].astype(float) @ B[t].T for t in (0, L - 1)]

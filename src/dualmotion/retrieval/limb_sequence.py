@@ -1,0 +1,233 @@
+"""A limb stroke over a sequence design: which limb windows, one after another, move the limb along it.
+
+The local stage of a long motion. The design (its segments and the limbs
+already grafted on, :mod:`~dualmotion.compose.sequence_design`) is the body;
+the stroke is drawn under a local camera in the body frame of that
+composite (origin at its centre of mass, facing +Z, each frame its own), as
+for one window. A span of design frames ``[first, stop)`` (default: all of
+them) is cut into ``n`` equal parts of at most one window (``db.window_length``
+frames), and the stroke, by arc length, into ``n`` equal parts. Part ``p``'s
+candidates are every window's first frames grafted onto the composite's
+frames of that part (:func:`~dualmotion.retrieval.grafted.on_body`: the same
+affine maps as for one window, so each is the limb's path exactly as
+grafting that piece alone makes it), searched exactly for the ``candidates``
+best by Fréchet distance in the local camera's pixels.
+
+A sequence takes one piece per part. Its cost is the sum of its parts'
+Fréchet distances plus, at each junction, a transition cost in the same
+pixels: how far the next piece's limb starts from where the one before
+would be a frame later, and how much its velocity differs
+(``VELOCITY_TIME`` seconds of it), on the canvas. The ``k`` cheapest are
+found by a k-best Viterbi over the parts, so they are exactly the ``k``
+cheapest of every choice of one candidate per part (brute force over those
+gives the same). No sequence using a window outside a part's candidates
+costs less than ``bound``: that part's ``candidates``-th distance plus the
+best distance of every other part (transitions cost nothing at least); a
+match with ``distance <= bound`` is provably among the exact best
+(``exact``). A part with fewer graftable windows than ``candidates`` has
+them all, and bounds nothing.
+
+Where one piece follows another (or the body's own limb), compose removes
+the pose jump in the following piece's first frames
+(:mod:`~dualmotion.compose.pieces`), so there the composite's limb departs
+from the piece's own path by what the transition cost measured; from the
+end of each blend on they agree within float32 (1e-4 m). What a match
+reports (``path``, ``polyline``) is the composite's own: the design with
+the match's pieces, composed.
+
+>>> best = query_limb_sequence(db, "left_hand", stroke_px, hand_view, design)[0]  # doctest: +SKIP
+>>> motion = compose_design(db, best.design)  # its left hand follows best.path    # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dualmotion.compose.design import require_limb
+from dualmotion.compose.pieces import Piece, check_pieces, graft_pieces
+from dualmotion.compose.sequence import compose_sequence
+from dualmotion.compose.sequence_design import SequenceDesign, graft_limbs, sequence_profile
+from dualmotion.database import LIMBS
+from dualmotion.errors import StrokeError
+from dualmotion.motion.body_paths import body_paths
+from dualmotion.retrieval.grafted import on_body
+from dualmotion.retrieval.kept import recent
+from dualmotion.retrieval.queries import FAR_PIXELS, _check_k, _search, projection_query
+from dualmotion.retrieval.sequence import _parts
+from dualmotion.sketch.camera import Camera
+from dualmotion.sketch.stroke import clean_stroke
+
+CANDIDATES = 16  # windows kept per part
+SHORTEST = 10  # frames: a span is at least this long (a third of a second)
+VELOCITY_TIME = 0.1  # seconds: velocities weigh in the transition cost as offsets over this long
+# Designs (per database and limb) whose bodies and parts' candidates are kept: a 20 s design's
+# parts take about 50 MB, so a couple (this one and the one undo goes back to).
+DESIGNS_KEPT = 2
+
+
+@dataclass(frozen=True, eq=False)
+class LimbSequenceMatch:
+    """Pieces of ``limb`` over a span of a design: the new ``pieces``, the whole ``design`` with them
+    (the limb's pieces outside the span kept), the cost (pixels) and the bound below which it is
+    provably among the exact best (module docstring), and the composite's limb over the span:
+    ``path (n, 3)`` in its body frame, metres, and ``polyline`` its pixels under the query's camera."""
+
+    limb: str
+    pieces: tuple[Piece, ...]
+    design: SequenceDesign
+    span: tuple[int, int]
+    distance: float
+    polyline: np.ndarray
+    path: np.ndarray
+    bound: float
+
+    @property
+    def exact(self) -> bool:
+        return bool(self.distance <= self.bound)
+
+    def to_json(self) -> dict:
+        """The CLI's and the server's form; its ``segments`` and ``limbs`` are a design ``compose`` takes."""
+        return {**self.design.to_json(), "limb": self.limb, "pieces": [p.to_json() for p in self.pieces],
+                "span": list(self.span), "distance": self.distance, "polyline": self.polyline.tolist(),
+                "path": np.round(self.path, 6).tolist(),
+                "bound": self.bound if math.isfinite(self.bound) else None, "exact": self.exact}
+
+
+@dataclass(frozen=True, eq=False)
+class _Body:
+    """A design without one limb, composed: the motion its pieces are grafted onto, and its skeleton."""
+
+    motion: object
+    profile: object
+    window: int  # a window of the design's skeleton, which chain_vectors reads it by
+
+
+def query_limb_sequence(db, limb: str, points_px: np.ndarray, camera: Camera, design: SequenceDesign,
+                        span: tuple[int, int] | None = None, k: int = 5,
+                        candidates: int = CANDIDATES) -> list[LimbSequenceMatch]:
+    """The ``k`` best sequences of ``limb`` pieces over ``span`` of ``design`` for a stroke drawn under a
+    local ``camera`` (its matrix in the composite's body frame), best first. The design's own pieces
+    of ``limb`` inside the span are what is being chosen and are ignored; those outside it stay.
+
+    >>> matches = query_limb_sequence(db, "left_hand", stroke, hand_view, design, span=(60, 240))  # doctest: +SKIP
+    >>> [p.to_json() for p in matches[0].pieces]                                                   # doctest: +SKIP
+    [{'window': '14_02@10', 'at': 60, 'frames': 90}, {'window': '86_04@120', 'at': 150, 'frames': 90}]
+    """
+    _check_k(k)
+    require_limb(limb)
+    body = _body(db, design, limb)
+    first, stop = _span(span, body.motion.n_frames)
+    n = math.ceil((stop - first) / db.window_length)
+    at = [first + round(i * (stop - first) / n) for i in range(n + 1)]
+    stretches = list(zip(at[:-1], at[1:]))
+    stroke = clean_stroke(points_px)
+    key = (_key(design, limb), first, stop)
+    parts = recent(db, f"limb sequence parts {limb}", key, lambda: [
+        on_body(db, body.window, body.motion.window(a, b), body.motion.window(a, b), limb).candidates
+        for a, b in stretches], DESIGNS_KEPT)
+    options = part_options(parts, camera, _parts(stroke, n), candidates)
+    ranked = k_best([o[1] for o in options],
+                    [_transitions(camera, a[2], b[2], db.fps) for a, b in zip(options, options[1:])], k)
+    bound = _bound(options)
+    return [_match(db, body, design, limb, (first, stop), stretches, [options[p][0][c] for p, c in enumerate(choice)],
+                   cost, bound, camera) for cost, choice in ranked]
+
+
+def part_options(parts, camera: Camera, strokes, candidates: int):
+    """Per part, ``(windows, distances, paths (C, n, 3), full)``: its ``candidates`` best windows for its
+    piece of the stroke, and whether there were that many (else every graftable window is there)."""
+    query = projection_query(camera.view_projection, camera)
+    options = []
+    for paths, stroke in zip(parts, strokes):
+        found, distances = _search(paths, True, query, stroke, candidates, False)
+        options.append((found, distances, paths.points[paths.row_of[found]].astype(float), len(found) == candidates))
+    return options
+
+
+def k_best(distances: list[np.ndarray], transitions: list[np.ndarray], k: int) -> list[tuple[float, list[int]]]:
+    """The ``k`` cheapest choices of one option per part, ``(cost, option per part)``, cheapest first,
+    ties to the earlier choice: ``distances[p] (C_p,)`` each option's own cost, ``transitions[p]
+    (C_p, C_{p+1})`` the cost of following option ``a`` of part ``p`` with ``b`` of part ``p + 1``.
+
+    >>> k_best([np.array([1.0, 2.0]), np.array([0.0, 5.0])], [np.array([[3.0, 0.0], [0.0, 0.0]])], 2)
+    [(2.0, [1, 0]), (4.0, [0, 0])]
+    """
+    # best[c]: up to k (cost, choices) ending with option c of the part reached so far.
+    best = [[(float(d), [c])] for c, d in enumerate(distances[0])]
+    for here, joints in zip(distances[1:], transitions):
+        step = []
+        for c, d in enumerate(here):
+            ways = sorted(((cost + float(joints[p, c]) + float(d), choice + [c]) for p, paths in enumerate(best)
+                           for cost, choice in paths), key=lambda item: (item[0], item[1]))
+            step.append(ways[:k])
+        best = step
+    return sorted((item for paths in best for item in paths), key=lambda item: (item[0], item[1]))[:k]
+
+
+def _bound(options) -> float:
+    """No choice using a window outside some part's candidates costs less (module docstring)."""
+    firsts = [distances[0] if len(distances) else np.inf for _, distances, _, _ in options]
+    return float(min((distances[-1] + sum(firsts) - firsts[i]) if full else np.inf
+                     for i, (_, distances, _, full) in enumerate(options)))
+
+
+def _transitions(camera: Camera, before: np.ndarray, after: np.ndarray, fps: float) -> np.ndarray:
+    """Pixels ``(len(before), len(after))``: for each pair of paths ``(n, 3)`` on consecutive parts, how
+    far the second starts from where the first would be a frame later, plus how much their
+    velocities differ there (as offsets over ``VELOCITY_TIME``), on the canvas."""
+    end, last = camera.project(before[:, -1])[0], camera.project(before[:, -2])[0]
+    start, second = camera.project(after[:, 0])[0], camera.project(after[:, 1])[0]
+    ahead = 2 * end - last
+    gap = np.linalg.norm(ahead[:, None] - start[None], axis=2)
+    velocity = np.linalg.norm((end - last)[:, None] - (second - start)[None], axis=2)
+    return gap + fps * VELOCITY_TIME * velocity
+
+
+def _match(db, body: _Body, design: SequenceDesign, limb: str, span, stretches, windows, cost: float,
+           bound: float, camera: Camera) -> LimbSequenceMatch:
+    """A choice as pieces, the design they make and the composite's limb over the span."""
+    first, stop = span
+    pieces = tuple(Piece(db.window_ids[int(w)], a, b - a) for w, (a, b) in zip(windows, stretches))
+    frames = body.motion.n_frames
+    own = design.limbs.get(limb, ())
+    kept = [p for p, (_, at, n) in zip(own, check_pieces(db, body.profile, limb, own, frames, "design"))
+            if at + n <= first or at >= stop]
+    chosen = design.with_pieces(limb, sorted([*kept, *pieces], key=lambda p: p.at))
+    spans = check_pieces(db, body.profile, limb, chosen.limbs[limb], frames, "design")
+    motion = graft_pieces(db, body.motion, body.profile, limb, spans)
+    path = body_paths(motion.window(first, stop), body.profile).limbs[:, LIMBS.index(limb)]
+    pixels, in_front = camera.project(path)
+    return LimbSequenceMatch(limb, pieces, chosen, span, cost, np.clip(pixels[in_front], -FAR_PIXELS, FAR_PIXELS),
+                             path, bound)
+
+
+def _body(db, design: SequenceDesign, limb: str) -> _Body:
+    """The design composed without ``limb`` (before any floor lift, which body-frame paths do not see)."""
+    def build() -> _Body:
+        profile = sequence_profile(db, design)
+        others = {other: pieces for other, pieces in design.limbs.items() if other != limb}
+        motion = graft_limbs(db, compose_sequence(db, design.segments), profile, others)
+        c = next(i for i, clip in enumerate(db.clips) if clip.id == design.segments[0].clip)
+        own = np.flatnonzero(db.window_clip == c)
+        window = int(own[0]) if len(own) else next(w for w in range(db.n_windows)
+                                                   if db.profile_of(w).skeleton is profile.skeleton)
+        return _Body(motion, profile, window)
+    return recent(db, f"limb sequence bodies {limb}", _key(design, limb), build, DESIGNS_KEPT)
+
+
+def _key(design: SequenceDesign, limb: str) -> str:
+    """What the body for ``limb`` depends on: the design less that limb's pieces."""
+    return json.dumps(design.with_pieces(limb, ()).to_json(), sort_keys=True)
+
+
+def _span(span, frames: int) -> tuple[int, int]:
+    """``(first, stop)`` of a span of a design of ``frames`` frames, or StrokeError saying what is wrong."""
+    first, stop = (0, frames) if span is None else (int(span[0]), int(span[1]))
+    if not 0 <= first < stop <= frames or stop - first < SHORTEST:
+        raise StrokeError(f"span [{first}, {stop}) must lie within the design's frames 0 to {frames} "
+                          f"(stop exclusive) and cover at least {SHORTEST} frames")
+    return first, stop
