@@ -19,7 +19,7 @@ from fastapi.responses import JSONResponse
 from dualmotion import __version__
 from dualmotion.database import Database
 from dualmotion.errors import DualMotionError
-from dualmotion.server import design_routes, engine_routes, sequence_routes
+from dualmotion.server import design_routes, engine_routes, sequence_edit_routes, sequence_routes
 from dualmotion.server.designs import DesignStore, NoSuchStep, StaleRevision, UnknownDesign
 from dualmotion.server.limits import BodyLimit
 from dualmotion.server.static import check_three, serve_page
@@ -63,6 +63,7 @@ def create_app(db: Database, designs_path: str | Path) -> FastAPI:
     app.include_router(engine_routes.router)
     app.include_router(design_routes.router)
     app.include_router(sequence_routes.router)
+    app.include_router(sequence_edit_routes.router)
     app.mount("/", serve_page)
     return app
 

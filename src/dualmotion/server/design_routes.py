@@ -15,11 +15,15 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Depends, HTTPException, Path, Request, UploadFile
 from fastapi.responses import Response
 
+from dualmotion.database import Database
+from dualmotion.motion.motion import Motion
+from dualmotion.motion.profile import SkeletonProfile
 from dualmotion.retarget import retarget
-from dualmotion.server import models
+from dualmotion.server import models, sequence_routes
 from dualmotion.server.designs import DesignStore
+from dualmotion.server.display import display_response
 from dualmotion.server.engine_routes import (BVH_RESPONSE, GLB_RESPONSE, Db, bvh_download, check_windows, composed,
-                                             composed_display, composed_glb, reference_display)
+                                             glb_download, reference_display, window_index)
 from dualmotion.server.reference import base_name, read_upload
 
 router = APIRouter(prefix="/api/designs")
@@ -58,8 +62,22 @@ def add_step(design_id: DesignId, body: models.NewStep, store: Store, db: Db) ->
     choice = body.state.choice()
     if choice is not None:
         check_windows(db, choice)
+    if body.state.sequence is not None:
+        _check_sequence(db, body.state.sequence)
     return store.add_step(design_id, body.base_revision, body.label,
                           body.state.model_dump_json(by_alias=True))
+
+
+def _check_sequence(db: Database, sequence: models.SequenceState) -> None:
+    """422 past ``MAX_SECONDS`` or for frames a clip does not have, 404 for an unknown clip."""
+    sequence_routes.check_length(db, sequence.segments)
+    frames = {clip.id: clip.frames for clip in db.clips}
+    for i, s in enumerate(sequence.segments):
+        if s.clip not in frames:
+            raise HTTPException(404, f"segment {i}: the database has no clip {s.clip!r}")
+        if not s.start < s.stop <= frames[s.clip]:
+            raise HTTPException(422, f"segment {i}: no frames {s.start}:{s.stop} in clip {s.clip} "
+                                     f"({frames[s.clip]} frames)")
 
 
 @router.put("/{design_id}/camera", response_model=models.Design)
@@ -78,25 +96,32 @@ def redo(design_id: DesignId, store: Store) -> dict:
     return store.redo(design_id)
 
 
-def _choice(store: DesignStore, design_id: int) -> tuple[dict[str, Any], models.DesignChoice]:
+def _composed(store: DesignStore, db: Database, design_id: int) -> tuple[dict[str, Any], Motion, SkeletonProfile]:
+    """The design, the motion its current state makes (one window with its limbs, or a sequence)
+    and the skeleton profile that motion moves; 404 before the first stroke."""
     design = store.get(design_id)
-    choice = models.DesignState.model_validate(design["state"]).choice()
+    state = models.DesignState.model_validate(design["state"])
+    if state.sequence is not None:
+        sequence = state.sequence.design()
+        return design, sequence_routes.composed(db, sequence), sequence_routes.profile_of(db, sequence)
+    choice = state.choice()
     if choice is None:
         raise HTTPException(404, f"design {design_id} has no motion yet: draw where the character should go")
-    return design, choice
+    return design, composed(db, choice), db.profile_of(window_index(db, choice.global_.window))
 
 
 @router.get("/{design_id}/motion", response_model=models.DisplayMotion)
 def design_motion(design_id: DesignId, store: Store, db: Db) -> Response:
     """The current state's composed motion, ready to draw."""
-    return composed_display(db, _choice(store, design_id)[1])
+    _, motion, profile = _composed(store, db, design_id)
+    return display_response(motion, profile)
 
 
 @router.get("/{design_id}/export.bvh", response_class=Response, responses=BVH_RESPONSE)
 def export_design(design_id: DesignId, store: Store, db: Db) -> Response:
     """The current state's composed motion as a BVH download named after the design."""
-    design, choice = _choice(store, design_id)
-    return bvh_download(composed(db, choice), design["name"])
+    design, motion, _ = _composed(store, db, design_id)
+    return bvh_download(motion, design["name"])
 
 
 @router.post("/{design_id}/export.bvh", response_class=Response, responses=BVH_RESPONSE)
@@ -105,17 +130,17 @@ def export_design_on(design_id: DesignId, file: UploadFile, store: Store, db: Db
     (plain or gzipped, the reference upload's limits; its offsets or first frame are its rest), as a
     BVH download named after the design and the file; 422 for a file that is not a BVH or whose
     roles cannot be found."""
-    design, choice = _choice(store, design_id)
+    design, motion, _ = _composed(store, db, design_id)
     name = base_name(file.filename or "target.bvh")
-    motion = retarget(composed(db, choice), read_upload(file.file.read(), name))
+    motion = retarget(motion, read_upload(file.file.read(), name))
     return bvh_download(motion, f"{design['name']}-on-{re.sub(r'(?i)[.]bvh([.]gz)?$', '', name)}")
 
 
 @router.get("/{design_id}/export.glb", response_class=Response, responses=GLB_RESPONSE)
 def export_design_glb(design_id: DesignId, store: Store, db: Db) -> Response:
     """The current state's composed motion as a binary glTF download (mannequin and animation)."""
-    design, choice = _choice(store, design_id)
-    return composed_glb(db, choice, design["name"])
+    design, motion, profile = _composed(store, db, design_id)
+    return glb_download(motion, profile, design["name"])
 
 
 @router.put("/{design_id}/reference", response_model=models.DisplayMotion)

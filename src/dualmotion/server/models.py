@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue, model_serializer, model_validator
 
 from dualmotion.database import LIMBS
 from dualmotion.retrieval.queries import FAR_PIXELS
@@ -199,22 +199,96 @@ class LimbState(Strict):
     matches: Matches = []
 
 
+Segments = Annotated[list[Segment], Field(min_length=1, max_length=MAX_SEGMENTS)]
+
+
+class SequenceShadow(Strict):
+    """A sequence match as a design keeps it (what the sequence queries return)."""
+
+    segments: Segments
+    distance: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
+    polyline: Stroke
+    bound: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)] | None = None
+    exact: bool = Field(False, strict=True)
+
+
+class SequenceState(Strict):
+    """A design that is a sequence of clip segments: the segments applied, the stroke and camera the
+    shadows answer, the shadows (``matches``: whole sequences; the chosen one is the match whose
+    segments are ``segments``), and ``segment``, the index whose alternatives the matches are (None:
+    they are sequences for the whole stroke)."""
+
+    segments: Segments
+    stroke: Stroke
+    camera: Camera
+    matches: Annotated[list[SequenceShadow], Field(max_length=MAX_MATCHES)] = []
+    segment: Natural | None = None
+
+    @model_validator(mode="after")
+    def _segment_exists(self):
+        if self.segment is not None and self.segment >= len(self.segments):
+            raise ValueError(f"segment {self.segment} does not exist: the sequence has {len(self.segments)}")
+        return self
+
+    def design(self) -> SequenceDesign:
+        return SequenceDesign(segments=self.segments)
+
+
 class DesignState(Strict):
-    """Everything the page needs to show a design again exactly."""
+    """Everything the page needs to show a design again exactly: one body window (``global``, with
+    limbs grafted on) or a sequence of clip segments (``sequence``), or neither before the first stroke."""
 
     mode: Mode = "two-stage"
     stage: Stage = "global"
     limb: Limb = "left_hand"
     global_: GlobalState | None = Field(default=None, alias="global")
     limbs: dict[Limb, LimbState] = {}
+    sequence: SequenceState | None = None
     camera_state: CameraState = {}
 
+    @model_validator(mode="after")
+    def _one_kind(self):
+        if self.sequence is not None and self.global_ is not None:
+            raise ValueError("a design is one window (global) or a sequence, not both")
+        if self.sequence is not None and self.limbs:
+            raise ValueError("limbs over a sequence of segments are not available yet: give limbs {}")
+        return self
+
+    @model_serializer(mode="wrap")
+    def _without_no_sequence(self, handler):
+        # A state of one window is kept and answered as it was before designs could be sequences.
+        data = handler(self)
+        if data.get("sequence", ...) is None:
+            del data["sequence"]
+        return data
+
     def choice(self) -> DesignChoice | None:
-        """The windows this state has chosen, or None before a body window is chosen."""
+        """The windows this state has chosen, or None before a body window is chosen (or for a sequence)."""
         if self.global_ is None:
             return None
         return DesignChoice(global_=GlobalChoice(window=self.global_.window, placement=self.global_.placement),
                             limbs={limb: s.window for limb, s in self.limbs.items()})
+
+
+class SegmentQuery(Strict):
+    """Other segments for segment ``index`` of a sequence, the rest kept; shadows under ``camera``."""
+
+    segments: Segments
+    index: Natural
+    camera: Camera
+    k: Rank = 5
+
+    @model_validator(mode="after")
+    def _index_exists(self):
+        if self.index >= len(self.segments):
+            raise ValueError(f"index {self.index} is past the last segment ({len(self.segments) - 1})")
+        return self
+
+
+class ExtendQuery(StrokeQuery):
+    """A stroke drawn on from the end of ``segments``: the sequences that go on along it."""
+
+    segments: Segments
 
 
 class NewDesign(Strict):
