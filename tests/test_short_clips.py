@@ -209,3 +209,18 @@ def test_the_study_measures_a_design_that_ends_early_standing_in_its_last_pose(d
     np.testing.assert_array_equal(held.rotations[86:], np.repeat(design.rotations[-1:], 14, axis=0))
     reference = compose(db, Design("05_01@0"))
     assert motion_errors(held, reference).position_m > 0  # measurable against a whole window
+
+
+def test_bandai_namco_dashes_of_a_second_are_kept_and_shorter_ones_named(mocap, tmp_path):
+    names = ["dash_active", "dash_angry", "dash_normal", "dash_happy"]  # 85, 74, 20 and 117 frames at 30 fps
+    files = [mocap / "bandai-namco" / "dataset-1" / f"dataset-1_{name}_001.bvh.gz" for name in names]
+    report = build_database(files, tmp_path / "dashes.dmdb")
+    db = report.database
+    assert report.short == ["dataset-1_dash_active_001", "dataset-1_dash_angry_001"]
+    assert report.skipped == ["dataset-1_dash_normal_001"]  # two thirds of a second
+    assert db.window_ids[:3] == ["dataset-1_dash_active_001@0", "dataset-1_dash_angry_001@0",
+                                 "dataset-1_dash_happy_001@0"]
+    assert db.window_frames.tolist() == [85, 74, 100, 100]
+    w = db.window_index("dataset-1_dash_angry_001@0")
+    best = query_global(db, ground_pixels(db, true_frames(db, w)), CAMERA, space="ground")[0]
+    assert best.window == "dataset-1_dash_angry_001@0" and db.window_motion(w).n_frames == 74
