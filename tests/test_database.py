@@ -209,6 +209,8 @@ def test_damaged_files_raise_database_errors(db, tmp_path):
     (lambda h: h["skeletons"][0]["profile"].update(head="tail"), "no such joints (head: 'tail')"),
     (lambda h: h.update(fps="fast"), "fps is 'fast', expected a positive number"),
     (lambda h: h.update(window_length=10**6), "windows run past the end of their clips"),
+    (lambda h: h.update(shortest=0), "shortest is 0, expected a whole number from 1 to 40"),
+    (lambda h: h.update(shortest=41), "shortest is 41, expected a whole number from 1 to 40"),
 ])
 def test_damaged_headers_are_named_not_trusted(db, tmp_path, edit, message):
     header, arrays = read_dmdb(db.path)

@@ -131,8 +131,8 @@ def _decode(header: dict, arrays: dict[str, np.ndarray]) -> Contents:
         lengths = np.array([clip.frames for clip in clips])[window_clip]
         start = window_start.astype(np.int64)
         # A window runs past its clip's end only as the one window of a clip shorter than a window.
-        whole = (start == 0) & (lengths >= shortest)
-        if start.min() < 0 or np.any((start + window_length > lengths) & ~whole):
+        all_of_clip = (start == 0) & (lengths >= shortest)
+        if start.min() < 0 or np.any((start + window_length > lengths) & ~all_of_clip):
             raise ValueError("windows run past the end of their clips")
     return Contents(float(fps), window_length, stride, shortest, sources, skeletons, profiles, clips, moving,
                     rotation_offset, translation_offset, arrays)
