@@ -152,12 +152,22 @@ class Segment(Strict):
     placement: Placement = Placement()
 
 
+class Piece(Strict):
+    """Window ``window``'s limb grafted onto design frames ``at`` .. ``at + frames - 1`` (``frames``
+    left out: the whole window, cut at the design's end)."""
+
+    window: WindowId
+    at: Natural
+    frames: Annotated[int, Field(strict=True, ge=1)] | None = None
+
+
 class SequenceDesign(Strict):
     """Clip segments, each joined to the one before (what ``POST /api/query/sequence`` returns, less
-    its cost and shadow); grafting limbs onto a sequence is not supported yet, so ``limbs`` is empty."""
+    its cost and shadow), and per limb its pieces in order of time, not overlapping
+    (``compose.pieces``: junctions blended by inertialization)."""
 
     segments: Annotated[list[Segment], Field(min_length=1, max_length=MAX_SEGMENTS)]
-    limbs: Annotated[dict[Limb, WindowId], Field(max_length=0)] = {}
+    limbs: dict[Limb, Annotated[list[Piece], Field(max_length=MAX_SEGMENTS)]] = {}
 
 
 class SequenceMatch(BaseModel):
@@ -169,9 +179,42 @@ class SequenceMatch(BaseModel):
     exact: bool = Field(description="provably among the exact best sequences for the stroke's parts")
 
 
+class LimbSequenceMatch(SequenceMatch):
+    """Pieces of a limb over a span of a sequence design; its ``segments`` and ``limbs`` are the whole
+    design with them (``retrieval.limb_sequence``)."""
+
+    limbs: dict[Limb, list[Piece]]
+    limb: Limb
+    pieces: list[Piece] = Field(description="the new pieces, one per part of the span")
+    span: tuple[int, int] = Field(description="design frames [first, stop) the pieces cover")
+    path: list[tuple[float, float, float]] = Field(description="the composite's limb over the span, body frame, metres")
+    bound: float | None = Field(description="pixels: no sequence outside the parts' candidates costs less "
+                                            "(null: every window was a candidate)")
+
+
 class SequenceResult(BaseModel):
-    sequences: list[SequenceMatch]
+    sequences: list[Annotated[LimbSequenceMatch | SequenceMatch, Field(union_mode="left_to_right")]]
     elapsed_ms: float
+
+
+class SequenceQuery(StrokeQuery):
+    """A long stroke of the centre of mass on the ground; or, with ``limb`` and ``design``, a limb's
+    stroke under a local camera over ``span`` of that sequence design."""
+
+    limb: Limb | None = Field(None, description="match this limb's pieces over the design instead of segments")
+    design: SequenceDesign | None = Field(None, description="with limb: the sequence design the limb is grafted onto")
+    span: tuple[Natural, Natural] | None = Field(None, description="with limb: design frames [first, stop) "
+                                                                   "(default: the whole design)")
+
+    @model_validator(mode="after")
+    def _limb_needs_design(self):
+        if (self.limb is None) != (self.design is None):
+            raise ValueError("a limb sequence query needs both limb and design")
+        if self.limb is None and self.span is not None:
+            raise ValueError("span is for a limb sequence query (with limb and design)")
+        if self.limb is not None and self.partial:
+            raise ValueError("partial matching is not available for a limb sequence query")
+        return self
 
 
 def _small_json(value: dict[str, Any]) -> dict[str, Any]:

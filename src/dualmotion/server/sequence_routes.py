@@ -12,12 +12,13 @@ import numpy as np
 from fastapi import APIRouter, HTTPException
 from fastapi.responses import Response
 
-from dualmotion.compose.sequence import Segment, compose_sequence
+from dualmotion.compose.sequence_design import SequenceDesign, compose_design, read_sequence_design
 from dualmotion.database import Database
 from dualmotion.motion.profile import SkeletonProfile
 from dualmotion.server import models
 from dualmotion.server.display import display_response
 from dualmotion.server.engine_routes import BVH_RESPONSE, GLB_RESPONSE, Db, _camera, bvh_download, glb_download
+from dualmotion.retrieval.limb_sequence import query_limb_sequence
 from dualmotion.retrieval.sequence import query_sequence
 
 MAX_SECONDS = 60.0
@@ -26,10 +27,27 @@ router = APIRouter(prefix="/api")
 
 
 @router.post("/query/sequence", response_model=models.SequenceResult)
-def query(body: models.StrokeQuery, db: Db) -> dict:
-    """The best sequences of clip segments for a long stroke of the centre of mass on the ground."""
+def query(body: models.SequenceQuery, db: Db) -> dict:
+    """The best sequences of clip segments for a long stroke of the centre of mass on the ground:
+    ``{"sequences": [{"segments", "distance", "polyline", "bound", "exact"}], "elapsed_ms"}``.
+
+    With ``"limb"`` and ``"design"`` (a sequence design, as ``/api/compose/sequence`` takes it) and
+    optionally ``"span": [first, stop]`` (design frames, default all): the best sequences of that
+    limb's pieces over the span, for a stroke drawn under a local camera (the composite's body
+    frame), best first: ``{"sequences": [{"segments", "limbs" (the whole design with the pieces:
+    post it to compose), "limb", "pieces": [{"window", "at", "frames"}], "span", "distance" (pixels),
+    "polyline" (the composite's limb on the canvas), "path" (its body-frame metres, one per frame of
+    the span), "bound", "exact"}], "elapsed_ms"}`` (``retrieval.limb_sequence``; 422 for a design that
+    does not compose or a span outside it, ``partial`` refused).
+    """
     start = perf_counter()
-    sequences = query_sequence(db, np.asarray(body.points), _camera(body.camera), k=body.k, partial=body.partial)
+    points, camera = np.asarray(body.points), _camera(body.camera)
+    if body.limb is None:
+        sequences = query_sequence(db, points, camera, k=body.k, partial=body.partial)
+    else:
+        check_length(db, body.design.segments)
+        sequences = query_limb_sequence(db, body.limb, points, camera, sequence_design(body.design),
+                                        span=body.span, k=body.k)
     return {"sequences": [s.to_json() for s in sequences], "elapsed_ms": (perf_counter() - start) * 1000}
 
 
@@ -44,8 +62,12 @@ def check_length(db: Database, segments: list[models.Segment]) -> None:
 def composed(db: Database, design: models.SequenceDesign):
     """The motion of a sequence design (422 past ``MAX_SECONDS`` or for an unknown clip or frames)."""
     check_length(db, design.segments)
-    segments = [Segment(s.clip, s.start, s.stop, s.placement.model_dump()) for s in design.segments]
-    return compose_sequence(db, segments)
+    return compose_design(db, sequence_design(design))
+
+
+def sequence_design(design: models.SequenceDesign) -> SequenceDesign:
+    """The engine's form of a sequence design (CompositionError, a 422, naming what is wrong)."""
+    return read_sequence_design(design.model_dump(exclude_none=True), "design")
 
 
 def profile_of(db: Database, design: models.SequenceDesign) -> SkeletonProfile:
