@@ -80,9 +80,10 @@ def summarise(stroke, project, query):
 
 
 @njit(cache=True)
-def lower_bound(f, project, query, summary, partial) -> float:
-    """Squared lower bound for features ``f`` of a window or a leaf (``inf``: no candidate)."""
-    bound = _projected(f, query, summary, partial) if project else _ground(f, query, summary, partial)
+def lower_bound(f, project, query, summary, partial, limit) -> float:
+    """Squared lower bound for features ``f`` of a window or a leaf (``inf``: no candidate); once it
+    exceeds ``limit`` (squared), the rest may be left out: nothing above it is looked at again."""
+    bound = _projected(f, query, summary, partial, limit) if project else _ground(f, query, summary, partial)
     return _shrink(bound, summary[9])
 
 
@@ -110,9 +111,9 @@ def turned_prefix_bound(path, f, summary) -> float:
 
 
 @njit(cache=True)
-def _projected(f, query, summary, partial):
+def _projected(f, query, summary, partial, limit):
     bound = 0.0
-    for part in range(3):  # first point, last point, path
+    for part in range(3):  # first point, last point, path: the cheapest first (a box is eight corners)
         seen, x0, y0, x1, y1 = _canvas_box(query, f, 6 * part)
         if seen < 0:
             return np.inf
@@ -122,6 +123,8 @@ def _projected(f, query, summary, partial):
             bound = max(bound, _sticks_out(summary, x0, y0, x1, y1))
         else:
             bound = max(bound, _to_box(summary[2 * part], summary[2 * part + 1], x0, y0, x1, y1))
+        if bound > limit:
+            return bound
     return bound
 
 

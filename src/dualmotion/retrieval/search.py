@@ -4,8 +4,8 @@ Order is ``(distance, database window index)``, so ties go to the earlier
 window. The search
 
 1. bounds every leaf of windows (:mod:`dualmotion.retrieval.index`) from below;
-2. evaluates, as a first round, the windows with the smallest bounds in
-   the most promising leaves;
+2. evaluates, as a first round and one at a time, the windows with the
+   smallest bounds in the most promising leaves;
 3. bounds the windows of every leaf whose bound does not exceed the limit
    (the k-th best distance found so far, or less);
 4. evaluates the windows whose bound does not exceed the limit, by
@@ -56,7 +56,7 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     """
     summary = summarise(stroke, project, query)
     how = (points, project, query, stroke, summary, partial)
-    leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial)
+    leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial, np.inf)
     best = np.full(k, np.inf)
     best_window = np.full(k, -1, dtype=np.int64)
     # Each window is in one round, so the rounds' upper bounds are of distinct windows.
@@ -65,7 +65,7 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     first = _first_round(features, leaf_bound, leaf_start, how, found)
     limit = min(upper[k - 1], best[k - 1])
     rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= limit)[0])
-    bound = _bounds(features, rows, project, query, summary, partial)
+    bound = _bounds(features, rows, project, query, summary, partial, limit)
     if not project and query[4] != 0 and partial:
         _tighten_turned(points, features, rows, bound, limit, summary)
     built = len(first) + _other_rounds(rows, bound, first, how, found)
@@ -80,11 +80,11 @@ def _first_round(features, leaf_bound, leaf_start, how, found):
     points, project, query, stroke, summary, partial = how
     size = max(len(found[2]), min(len(points) // FIRST_SHARE, FIRST_ROUND))
     rows = _rows_of(leaf_start, _smallest(leaf_bound, size // LEAF + 2))
-    bound = _bounds(features, rows, project, query, summary, partial)
+    bound = _bounds(features, rows, project, query, summary, partial, np.inf)
     chosen = _smallest(bound, size)
-    chosen = chosen[np.argsort(rows[chosen])]
-    _round(rows[chosen], bound[chosen], how, found)
-    return rows[chosen]
+    for c in chosen:  # by increasing bound, each distance within the limit the ones before leave
+        _one(rows[c], bound[c], how, found)
+    return np.sort(rows[chosen])
 
 
 @njit(cache=True)
@@ -130,11 +130,13 @@ def _other_rounds(rows, bound, done, how, found):
 
 @njit(cache=True)
 def _one(row, bound, how, found):
-    """Evaluate one candidate in the calling thread: its upper bound, then its distance within the
-    limit that leaves, into the top k."""
+    """Evaluate one candidate in the calling thread, unless its ``bound`` exceeds the limit: its upper
+    bound, then its distance within the limit that leaves, into the top k."""
     points, project, query, stroke, summary, partial = how
     original, upper, best, best_window = found
     k = len(best)
+    if bound > min(upper[k - 1], best[k - 1]):
+        return
     curve = candidate_curve(points, row, project, query, len(stroke))
     aligned = _aligned(stroke, curve, summary[11], partial)
     _push(upper, aligned)
@@ -170,11 +172,11 @@ def _round(batch, bound, how, found):
 
 
 @njit(parallel=True, cache=True)
-def _bounds(features, rows, project, query, summary, partial):
-    """Lower bounds of ``rows`` of ``features``."""
+def _bounds(features, rows, project, query, summary, partial, limit):
+    """Lower bounds of ``rows`` of ``features`` (those above ``limit`` perhaps not all of it)."""
     out = np.empty(len(rows))
     for i in prange(len(rows)):
-        out[i] = lower_bound(features[rows[i]], project, query, summary, partial)
+        out[i] = lower_bound(features[rows[i]], project, query, summary, partial, limit)
     return out
 
 
