@@ -64,9 +64,9 @@ from dualmotion.sketch.stroke import clean_stroke
 CANDIDATES = 16  # windows kept per part
 SHORTEST = 10  # frames: a span is at least this long (a third of a second)
 VELOCITY_TIME = 0.1  # seconds: velocities weigh in the transition cost as offsets over this long
-# Designs (per database and limb) whose bodies and parts' candidates are kept: a 20 s design's
-# parts take about 50 MB, so a couple (this one and the one undo goes back to).
-DESIGNS_KEPT = 2
+# (Design, limb) pairs whose bodies and parts' candidates are kept: a 20 s design's parts take about
+# 50 MB (8 MB a part), so a few: this limb, the one before, the design undo goes back to.
+DESIGNS_KEPT = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -125,8 +125,8 @@ def query_limb_sequence(db, limb: str, points_px: np.ndarray, camera: Camera, de
     at = [first + round(i * (stop - first) / n) for i in range(n + 1)]
     stretches = list(zip(at[:-1], at[1:]))
     stroke = clean_stroke(points_px)
-    key = (_key(design, limb), first, stop)
-    parts = recent(db, f"limb sequence parts {limb}", key, lambda: [
+    key = (limb, _key(design, limb), first, stop)
+    parts = recent(db, "limb sequence parts", key, lambda: [
         on_body(db, body.window, body.motion.window(a, b), body.motion.window(a, b), limb).candidates
         for a, b in stretches], DESIGNS_KEPT)
     options = part_options(parts, camera, _parts(stroke, n), candidates)
@@ -216,7 +216,7 @@ def _body(db, design: SequenceDesign, limb: str) -> _Body:
         window = int(own[0]) if len(own) else next(w for w in range(db.n_windows)
                                                    if db.profile_of(w).skeleton is profile.skeleton)
         return _Body(motion, profile, window)
-    return recent(db, f"limb sequence bodies {limb}", _key(design, limb), build, DESIGNS_KEPT)
+    return recent(db, "limb sequence bodies", (limb, _key(design, limb)), build, DESIGNS_KEPT)
 
 
 def _key(design: SequenceDesign, limb: str) -> str:
