@@ -284,3 +284,14 @@ def test_the_limb_query_over_a_sequence_through_the_cli_and_http(db, two, asked,
             assert refused.status_code == 422 and words in refused.json()["detail"], refused.text
     with pytest.raises(StrokeError, match="at least 10 frames"):
         ls.query_limb_sequence(db, "left_hand", stroke, camera, two, span=(0, 5))
+
+
+def test_pieces_outside_the_span_stay_and_those_inside_are_replaced(db, two, asked):
+    stroke, camera, _ = asked
+    design = two.with_pieces("left_hand", [Piece("14_02@100", 0, 30), Piece("17_10@200", 50, 40),
+                                           Piece("14_02@300", 130, 30)])
+    for m in ls.query_limb_sequence(db, "left_hand", stroke, camera, design, span=(40, 120), k=2):
+        assert [p.at for p in m.design.limbs["left_hand"]] == [0, 40, 130]
+        assert m.design.limbs["left_hand"][0] == Piece("14_02@100", 0, 30)
+        assert m.design.limbs["left_hand"][2] == Piece("14_02@300", 130, 30)
+        assert m.design.segments == two.segments and len(m.path) == 80
