@@ -104,7 +104,7 @@ def on_body(db, g: int, body, motion, limb: str, frame: str = "body", legs_graft
 
     >>> stretch = composite.window(100, 184)  # frames 100 to 183 of a sequence, no left hand grafted  # doctest: +SKIP
     >>> on_body(db, g, stretch, stretch, "left_hand").candidates.points.shape                          # doctest: +SKIP
-    (6669, 84, 3)
+    (6760, 84, 3)
     """
     profile = db.profile_of(g)
     chain = profile.chain(limb)
