@@ -295,3 +295,25 @@ def test_pieces_outside_the_span_stay_and_those_inside_are_replaced(db, two, ask
         assert m.design.limbs["left_hand"][0] == Piece("14_02@100", 0, 30)
         assert m.design.limbs["left_hand"][2] == Piece("14_02@300", 130, 30)
         assert m.design.segments == two.segments and len(m.path) == 80
+
+
+@pytest.mark.parametrize("limb", ["left_hand", "right_foot"])
+def test_a_stroke_traced_from_one_clips_limb_brings_that_clip_back(db, two, limb):
+    """Ten strokes, each a clip's limb over both parts (one movement, no seam) traced with a steady
+    hand: one of the five answers is that clip within 20 frames of where it was, for most of them
+    (measured: 8 of 10 left hands, 6 of 10 right feet; the head's small paths, all alike, are not
+    recovered this way)."""
+    rng = np.random.default_rng(1)
+    clips = [clip for clip in db.clips if clip.frames >= 400]
+    found = 0
+    for _ in range(10):
+        clip = clips[rng.integers(len(clips))]
+        start = int(rng.integers(0, (clip.frames - 200) // 10)) * 10
+        traced = two.with_pieces(limb, [Piece(f"{clip.id}@{start}", 0, 80), Piece(f"{clip.id}@{start + 80}", 80, 80)])
+        path = body_paths(compose_design(db, traced), profile(db)).limbs[:, LIMBS.index(limb)]
+        camera = local_camera(2.5, rng.uniform(-1, 1), 0.2, 800, 600)
+        stroke = camera.project(path)[0][::2] + rng.normal(0, 3, (80, 2))
+        answers = ls.query_limb_sequence(db, limb, stroke, camera, two)
+        found += any(all(p.window.split("@")[0] == clip.id and abs(int(p.window.split("@")[1]) - (start + p.at)) <= 20
+                         for p in m.pieces) for m in answers)
+    assert found >= 5, found
