@@ -91,7 +91,7 @@ def check_pieces(db, profile: SkeletonProfile, limb: str, pieces: Sequence[Piece
                                    "skeleton, so it cannot be grafted onto it")
         if not 0 <= piece.at < frames:
             raise CompositionError(f"{name}: starts beyond the design, whose frames are 0 to {frames - 1}")
-        length = db.window_motion(w).n_frames  # a short clip's window has fewer frames than others
+        length = int(db.window_frames[w])  # a short clip's window has fewer frames than others
         n = min(length, frames - piece.at) if piece.frames is None else piece.frames
         if not 1 <= n <= length:
             raise CompositionError(f"{name}: frames must be 1 to {length}, the window's length, got {n}")
