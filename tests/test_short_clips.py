@@ -82,6 +82,14 @@ def test_a_short_window_drawn_from_its_own_path_comes_back_first(db, window, spa
 
 
 @pytest.mark.parametrize("window", SHORT)
+def test_a_short_windows_own_hand_path_finds_it_first_in_the_body_free_local_query(db, window):
+    w = db.window_index(window)
+    points = LOCAL.project(np.asarray(db.limbs[true_frames(db, w), LIMBS.index("left_hand")], float))[0]
+    best = query_local(db, "left_hand", points, LOCAL)[0]
+    assert best.window == window and best.distance < 1e-3
+
+
+@pytest.mark.parametrize("window", SHORT)
 def test_a_short_windows_distance_is_the_frechet_distance_of_its_true_frames(db, window):
     """Its repeated rows change nothing: the search resamples every path by arc length."""
     w = db.window_index(window)
