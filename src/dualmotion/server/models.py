@@ -213,7 +213,8 @@ class SequenceQuery(StrokeQuery):
         if self.limb is None and self.span is not None:
             raise ValueError("span is for a limb sequence query (with limb and design)")
         if self.limb is not None and self.partial:
-            raise ValueError("partial matching is not available for a limb sequence query")
+            raise ValueError("partial matching is not available for a limb sequence query: send the stroke "
+                             "drawn so far with partial false, it is matched over the whole span")
         return self
 
 
