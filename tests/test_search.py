@@ -16,7 +16,8 @@ from scipy.spatial.transform import Rotation
 from dualmotion.database import LIMBS
 from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
 from dualmotion.sketch import Camera, Orbit, local_camera
-from dualmotion.retrieval.frechet import frechet, frechet_reference
+from dualmotion.retrieval.bounds import SLACK, path_bound
+from dualmotion.retrieval.frechet import frechet, frechet_reference, frechet_squared
 from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.index import ground_candidates
 from dualmotion.sketch.stroke import clean_stroke, resample
@@ -222,3 +223,26 @@ def test_kernel_distances_are_the_papers_recurrence(db):
         path = on_ground(db.global_trajectories()[db.window_index(m.window)].astype(float)) + start
         curve = resample(camera.project(path)[0], N)
         assert frechet_reference(resample(stroke_px, N), curve) == pytest.approx(m.distance, rel=1e-12)
+
+
+@pytest.mark.parametrize("partial", [False, True])
+def test_path_bound_never_exceeds_the_distance(partial):
+    # The bound read off a candidate's projected points before its curve is made: random walks,
+    # loops and paths doubling back, against the curve itself, its beginnings, and noisy copies.
+    rng = np.random.default_rng(11)
+    t = np.linspace(0, 1, 100)[:, None]
+    tight = 0
+    for trial in range(600):
+        size = rng.uniform(20, 200)
+        pixels = [np.cumsum(rng.normal(0, size / 30, (100, 2)), axis=0),
+                  size * np.hstack([np.cos(6 * t + rng.uniform()), np.sin(6 * t)]),
+                  size * np.hstack([np.sin(np.pi * t), t * rng.uniform(-1, 1)])][trial % 3]
+        curve = resample(pixels, N)
+        start = curve[: rng.integers(2, N + 1)] if trial % 2 else curve
+        stroke = resample(start + rng.normal(0, rng.uniform(0, size / 5), start.shape) * (trial % 5 > 0), N)
+        exact = frechet_squared(stroke, curve, np.inf, partial)
+        # With the slack every bound is shrunk by (the search's summary): rounding never lifts it over.
+        bound = path_bound(pixels, stroke, np.inf, SLACK * (1 + np.abs(stroke).max()))
+        assert bound <= exact, (trial, bound, exact)
+        tight += bound > 0.5 * exact
+    assert tight > 150  # and it is not a trivial bound

@@ -13,7 +13,11 @@ coupling must pair:
 - for a partial stroke on the ground, each candidate turned its own way, the
   stroke's farthest point from its start against the candidate's farthest
   (which no turn changes), and for single windows the stroke side of the box
-  once the window's turn is known (:func:`turned_prefix_bound`).
+  once the window's turn is known (:func:`turned_prefix_bound`);
+- for a projected window about to be built, its canvas points boxed in runs
+  of frames, taken in order (:func:`path_bound`): the curve is a tenth of
+  the work it saves, and on one body, where every head path rides the same
+  torso and hundreds of windows pass the other bounds, it leaves a few dozen.
 
 Features are ``(low, high)`` intervals (see :mod:`dualmotion.retrieval.index`):
 
@@ -45,6 +49,8 @@ from dualmotion.retrieval.turn import heading_of, prefix_heading, turn_ground
 # corners, a turned frame) may overshoot it by rounding; shrinking them by
 # this much of the stroke's scale keeps them bounds.
 SLACK = 1e-9
+# Runs of frames a projected candidate's points are boxed in for path_bound().
+CHUNKS = 8
 
 
 @njit(cache=True)
@@ -108,6 +114,40 @@ def turned_prefix_bound(path, f, summary) -> float:
         x, z = turn_ground(f[8 + 4 * (corner & 1)], f[10 + 4 * (corner >> 1)], turn)
         x0, x1, z0, z1 = min(x0, x), max(x1, x), min(z0, z), max(z1, z)
     return _shrink(_sticks_out(summary, x0, z0, x1, z1), summary[9])
+
+
+@njit(cache=True)
+def path_bound(pixels, stroke, limit, slack) -> float:
+    """Squared bound for a projected candidate from its canvas points ``pixels (P, 2)``, before its
+    curve is made: cut into ``CHUNKS`` runs of frames, each in its box (neighbouring runs share a
+    frame, so every segment, and every point resampled on it, lies in one box), a coupling takes
+    the boxes in order. Each stroke point is paired with some curve point, the first of which lies
+    in a box no earlier than the previous stroke point's: the smallest over such monotone
+    assignments of the largest stroke-point-to-box distance bounds the distance, full or partial.
+    Stops once every assignment exceeds ``limit``; shrunk by ``slack`` (the summary's) like every bound.
+    """
+    last = pixels.shape[0] - 1
+    boxes = np.empty((CHUNKS, 4))
+    for c in range(CHUNKS):
+        x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
+        for t in range(c * last // CHUNKS, (c + 1) * last // CHUNKS + 1):
+            x0, x1 = min(x0, pixels[t, 0]), max(x1, pixels[t, 0])
+            y0, y1 = min(y0, pixels[t, 1]), max(y1, pixels[t, 1])
+        boxes[c, 0], boxes[c, 1], boxes[c, 2], boxes[c, 3] = x0, y0, x1, y1
+    # cost[c]: the best largest distance so far with the current stroke point's pair in box c.
+    cost = np.full(CHUNKS, np.inf)
+    cost[0] = _to_box(stroke[0, 0], stroke[0, 1], boxes[0, 0], boxes[0, 1], boxes[0, 2], boxes[0, 3])
+    best = cost[0]
+    for i in range(1, stroke.shape[0]):
+        earlier, best = np.inf, np.inf
+        for c in range(CHUNKS):
+            earlier = min(earlier, cost[c])
+            cost[c] = max(earlier, _to_box(stroke[i, 0], stroke[i, 1], boxes[c, 0], boxes[c, 1], boxes[c, 2],
+                                           boxes[c, 3]))
+            best = min(best, cost[c])
+        if best > limit:
+            break
+    return _shrink(best, slack)
 
 
 @njit(cache=True)

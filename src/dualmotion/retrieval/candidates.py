@@ -33,23 +33,32 @@ def point3(points: np.ndarray, w: int, t: int) -> tuple[float, float, float]:
 
 
 @njit(cache=True)
+def projected_path(points, w, query):
+    """Candidate ``w``'s points on the canvas ``(P, 2)`` and the arc length at each ``(P,)``, measured
+    as they are made with :func:`~dualmotion.sketch.stroke.resample`'s arithmetic; empty if a point
+    is behind the eye."""
+    length = points.shape[1]
+    m = query[:16].reshape((4, 4))
+    pixels = np.empty((length, 2))
+    cumulative = np.zeros(length)
+    for t in range(length):
+        x, y, z = point3(points, w, t)
+        pixels[t, 0], pixels[t, 1], cw = project_point(m, query[16], query[17], x, y, z)
+        if cw <= 0:
+            return np.empty((0, 2)), np.empty(0)
+        if t:
+            dx, dy = pixels[t, 0] - pixels[t - 1, 0], pixels[t, 1] - pixels[t - 1, 1]
+            cumulative[t] = cumulative[t - 1] + np.sqrt(dx * dx + dy * dy)
+    return pixels, cumulative
+
+
+@njit(cache=True)
 def candidate_curve(points, w, project, query, n):
     """The ``(n, 2)`` curve candidate ``w`` is compared as, or ``(0, 2)`` if it is behind the eye."""
     length = points.shape[1]
     if project:
-        m = query[:16].reshape((4, 4))
-        pixels = np.empty((length, 2))
-        # Arc length as the points are made, with resample()'s arithmetic: one pass, same curve.
-        cumulative = np.zeros(length)
-        for t in range(length):
-            x, y, z = point3(points, w, t)
-            pixels[t, 0], pixels[t, 1], cw = project_point(m, query[16], query[17], x, y, z)
-            if cw <= 0:
-                return np.empty((0, 2))
-            if t:
-                dx, dy = pixels[t, 0] - pixels[t - 1, 0], pixels[t, 1] - pixels[t - 1, 1]
-                cumulative[t] = cumulative[t - 1] + np.sqrt(dx * dx + dy * dy)
-        return resample_along(pixels, cumulative, n)
+        pixels, cumulative = projected_path(points, w, query)
+        return resample_along(pixels, cumulative, n) if len(pixels) else pixels
     yaw = ground_yaw(points[w], query)
     curve = np.empty((length, 2))
     for t in range(length):

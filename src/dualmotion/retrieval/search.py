@@ -12,7 +12,9 @@ window. The search
    increasing bound: the first one at a time, the rest in rounds spread
    over the cores.
 
-A round couples each candidate with the stroke at the same pace: that
+Before a candidate's curve is made, its projected points bound it once more
+(:func:`~dualmotion.retrieval.bounds.path_bound`). A round couples each
+candidate with the stroke at the same pace: that
 coupling's longest leash is an upper bound, so the k-th smallest of them
 lowers the limit before the exact distances; each recurrence then computes
 only cells within the limit and gives up once a row exceeds it.
@@ -26,9 +28,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from dualmotion.retrieval.bounds import lower_bound, summarise, turned_prefix_bound
-from dualmotion.retrieval.candidates import candidate_curve, path_length
+from dualmotion.retrieval.bounds import lower_bound, path_bound, summarise, turned_prefix_bound
+from dualmotion.retrieval.candidates import candidate_curve, path_length, projected_path
 from dualmotion.retrieval.frechet import frechet_squared
+from dualmotion.sketch.stroke import resample_along
 from dualmotion.retrieval.index import LEAF
 
 # The first round (windows with the smallest bounds: they bring the limit
@@ -137,7 +140,7 @@ def _one(row, bound, how, found):
     k = len(best)
     if bound > min(upper[k - 1], best[k - 1]):
         return
-    curve = candidate_curve(points, row, project, query, len(stroke))
+    curve = _curve_within(points, row, project, query, stroke, summary[9], min(upper[k - 1], best[k - 1]))
     aligned = _aligned(stroke, curve, summary[11], partial)
     _push(upper, aligned)
     limit = min(upper[k - 1], best[k - 1])
@@ -159,7 +162,8 @@ def _round(batch, bound, how, found):
     points, project, query, stroke, summary, partial = how
     original, upper, best, best_window = found
     k = len(best)
-    curves, aligned = _curves(points, batch, project, query, stroke, summary[11], partial)
+    curves, aligned = _curves(points, batch, project, query, stroke, summary, partial,
+                              min(upper[k - 1], best[k - 1]))
     for i in range(len(batch)):
         _push(upper, aligned[i])
     limit = min(upper[k - 1], best[k - 1])
@@ -189,17 +193,31 @@ def _tighten_turned(points, features, rows, bound, limit, summary):
 
 
 @njit(parallel=True, cache=True)
-def _curves(points, rows, project, query, stroke, stroke_length, partial):
-    """The curves of candidates ``rows`` ``(len(rows), n, 2)`` and their upper bounds (``inf``: no curve)."""
+def _curves(points, rows, project, query, stroke, summary, partial, limit):
+    """The curves of candidates ``rows`` ``(len(rows), n, 2)`` and their upper bounds (``inf``: no curve,
+    or one provably beyond ``limit``)."""
     n = len(stroke)
     curves = np.empty((len(rows), n, 2))
     aligned = np.empty(len(rows))
     for i in prange(len(rows)):
-        curve = candidate_curve(points, rows[i], project, query, n)
-        aligned[i] = _aligned(stroke, curve, stroke_length, partial)
+        curve = _curve_within(points, rows[i], project, query, stroke, summary[9], limit)
+        aligned[i] = _aligned(stroke, curve, summary[11], partial)
         for t in range(len(curve)):
             curves[i, t, 0], curves[i, t, 1] = curve[t, 0], curve[t, 1]
     return curves, aligned
+
+
+@njit(cache=True)
+def _curve_within(points, row, project, query, stroke, slack, limit):
+    """Candidate ``row``'s curve, or none (``(0, 2)``) if it is behind the eye or its projected
+    points already show it beyond ``limit`` (:func:`~dualmotion.retrieval.bounds.path_bound`:
+    cheaper than the curve's resampling and distance it saves)."""
+    if not project:
+        return candidate_curve(points, row, project, query, len(stroke))
+    pixels, cumulative = projected_path(points, row, query)
+    if not len(pixels) or path_bound(pixels, stroke, limit, slack) > limit:
+        return np.empty((0, 2))
+    return resample_along(pixels, cumulative, len(stroke))
 
 
 @njit(parallel=True, cache=True)
