@@ -149,8 +149,13 @@ def test_a_user_takes_the_shadow_nearest_the_reference_they_watched():
     from dualmotion.retrieval import Match
 
     line = np.c_[np.linspace(0, 300, 20), np.full(20, 200.0)]
-    shadows = [Match(f"c{i}@0", f"c{i}", "", 0, float(i), line + [0, offset], None)
+    shadows = [Match(f"c{i}@0", f"c{i}", "", 0, 100, float(i), line + [0, offset], None)
                for i, offset in enumerate((40.0, 5.0, -60.0))]
     assert pick_shadow(shadows, line).window == "c1@0"  # the second shadow lies nearest
     assert pick_shadow(shadows[:1] + shadows[2:], line).window == "c0@0"
     assert pick_shadow(shadows, line + [0, 40.0]).window == "c0@0"  # the first, when it is already nearest
+    # A 40-frame dash along the path of a 100-frame walk is passed over, unless every shadow is as short.
+    dash = Match("d@0", "d", "", 0, 40, 0.0, line, None)
+    assert pick_shadow([dash, *shadows], line, frames=100).window == "c1@0"
+    assert pick_shadow([dash, *shadows], line).window == "d@0"
+    assert pick_shadow([dash], line, frames=100).window == "d@0"

@@ -55,6 +55,9 @@ class NoiseModel:
     min_size_px: float = 40.0  # the smallest size the relative terms assume
 
 
+# A shadow lasting less than this share of the motion a user wants is not it, whatever its path.
+LONG_ENOUGH = 0.75
+
 # A user whose strokes follow the on-screen path exactly: the study's control.
 NOISELESS = NoiseModel(end_error=0.0, spacing_shape=math.inf, wobble=0.0, scale_sd=0.0, offset=0.0, jitter_px=0.0)
 
@@ -103,13 +106,21 @@ def _along(path: np.ndarray, arc: np.ndarray, s: np.ndarray) -> np.ndarray:
     return inside
 
 
-def pick_shadow(matches: list, path_px: np.ndarray):
+def pick_shadow(matches: list, path_px: np.ndarray, frames: int | None = None):
     """The shadow a user takes: of the matches shown, the one whose shadow lies nearest (discrete
     Fréchet distance on screen) to the path they have in mind, ``path_px (n, 2)``, the reference
     as they watched it; the first (the one the page applies) when it is already nearest.
 
-    >>> pick_shadow(matches, camera.project(reference.com * [1, 0, 1])[0]).window  # doctest: +SKIP
+    A path says nothing of time, so a one-second dash can lie along the path of a three-second
+    walk; the caption gives each shadow's length, and a user who watched a motion ``frames`` long
+    passes over shadows shorter than ``LONG_ENOUGH`` of it (unless every shadow is).
+
+    >>> pick_shadow(matches, camera.project(reference.com * [1, 0, 1])[0], frames=100).window  # doctest: +SKIP
     """
     mind = resample(np.asarray(path_px, float), N_SAMPLES)
-    gaps = [frechet(mind, resample(m.polyline, N_SAMPLES)) if len(m.polyline) > 1 else np.inf for m in matches]
+    gaps = np.array([frechet(mind, resample(m.polyline, N_SAMPLES)) if len(m.polyline) > 1 else np.inf
+                     for m in matches])
+    if frames is not None:
+        short = np.array([m.frames < LONG_ENOUGH * frames for m in matches])
+        gaps[short] = np.inf if not short.all() else gaps[short]
     return matches[int(np.argmin(gaps))]

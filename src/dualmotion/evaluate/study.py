@@ -2,7 +2,8 @@
 
 Each simulated user (one per seed) designs every reference motion with
 both interfaces. After each query the user looks at the five shadows and
-takes the one that looks most like the reference in the view they drew in
+takes the one that looks most like the reference in the view they drew in,
+passing over a body whose caption says it lasts much less than the reference
 (:func:`~dualmotion.evaluate.simulated_user.pick_shadow`; the page applies
 the first, and the user taps another when it looks closer):
 
@@ -95,7 +96,7 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
     view = global_camera(reference.com, reference.limb_world, rng)
     ground = reference.com * [1.0, 0.0, 1.0]
     bodies = query_global(db, _stroke(view, ground, rng, noise), view, space="screen", k=K)
-    body = pick_shadow(bodies, view.project(ground)[0])
+    body = pick_shadow(bodies, view.project(ground)[0], reference.motion.n_frames)
 
     # Both interfaces judge limb windows as they will move on the chosen body, and the user
     # takes the shadow that looks most like the reference in the view they drew in.

@@ -12,6 +12,7 @@ class Match:
     """A window retrieved for a stroke.
 
     ``description`` is its clip's (``''`` when the database has none);
+    ``frames`` how long its motion is (a window's, or all of a shorter clip's);
     ``distance`` the Fréchet distance to the stroke (pixels, or metres for
     a ground-space query); ``polyline (P, 2)`` the placed candidate's frames
     in the stroke's canvas pixels, for drawing its shadow (points behind the
@@ -30,6 +31,7 @@ class Match:
     clip: str
     description: str
     start: int
+    frames: int
     distance: float
     polyline: np.ndarray
     placement: dict | None
@@ -38,5 +40,5 @@ class Match:
     def to_json(self) -> dict:
         """The CLI's and the server's form: plain numbers and lists."""
         return {"window": self.window, "clip": self.clip, "description": self.description, "start": self.start,
-                "distance": self.distance, "polyline": self.polyline.tolist(), "placement": self.placement,
+                "frames": self.frames, "distance": self.distance, "polyline": self.polyline.tolist(), "placement": self.placement,
                 "path": None if self.path is None else np.round(self.path, 6).tolist()}

@@ -211,8 +211,8 @@ def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, ca
 def _matches(db, found, distances, polylines, placements, paths=None) -> list[Match]:
     paths = [None] * len(found) if paths is None else list(paths)
     clips = [db.clips[int(db.window_clip[w])] for w in found.tolist()]
-    return [Match(db.window_ids[w], clip.id, clip.description, int(db.window_start[w]), float(d), polyline,
-                  placement, path)
+    return [Match(db.window_ids[w], clip.id, clip.description, int(db.window_start[w]), int(db.window_frames[w]),
+                  float(d), polyline, placement, path)
             for w, clip, d, polyline, placement, path in zip(found.tolist(), clips, distances.tolist(), polylines,
                                                              placements, paths)]
 

@@ -76,6 +76,8 @@ class Match(Strict):
     clip: Annotated[str, Field(max_length=200)]
     description: Annotated[str, Field(max_length=1000)] = ""
     start: Natural
+    # How long its motion is (designs saved before matches carried it have none).
+    frames: Natural | None = None
     distance: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
     polyline: Stroke
     placement: Placement | None = None
