@@ -1,5 +1,5 @@
-"""Sequence designs on the server: the design state that holds a sequence, its undo history and
-exports, and the endpoints that change one segment (``/api/query/segment``) or go on from the end
+"""Sequence designs on the server: the design state that holds a sequence (and limbs over it), its
+undo history and exports, and the endpoints that change one segment (``/api/query/segment``) or go on from the end
 (``/api/query/extend``), on the default database."""
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ def found(client, camera):
 def sequence_state(found, camera, **changes) -> dict:
     return {"mode": "two-stage", "stage": "global", "sequence": {
         "segments": found[0]["segments"], "stroke": [[1, 2], [30, 40]], "camera": camera.to_json(),
-        "matches": found, "segment": None, **changes}}
+        "matches": found, "segment": None, "limbs": {}, **changes}}
 
 
 def new_design(client) -> dict:
@@ -67,6 +67,30 @@ def test_a_sequence_design_is_kept_undone_redone_and_exported(client, found, cam
     assert direct_glb.status_code == 200 and direct_glb.content == glb.content
 
 
+def test_a_limb_over_the_sequence_is_kept_with_it(client, found, camera):
+    segments = found[0]["segments"]
+    hand = Orbit(target=[0, 0, 0], azimuth=0.0, elevation=0.2, distance=2.5).camera(800, 600)
+    t = np.linspace(0, 1, 40)
+    wave = np.c_[0.3 + 0.15 * np.sin(6 * np.pi * t), 0.1 + 0.6 * np.minimum(1, 3 * t), 0.2 + 0 * t]
+    stroke = hand.project(wave)[0].tolist()
+    answer = client.post("/api/query/sequence", json={"points": stroke, "camera": hand.to_json(), "limb": "left_hand",
+                                                      "design": {"segments": segments}})
+    assert answer.status_code == 200, answer.text
+    matches = answer.json()["sequences"]
+    limb = {"pieces": matches[0]["limbs"]["left_hand"], "stroke": stroke, "camera": hand.to_json(),
+            "matches": matches}
+    state = sequence_state(found, camera, limbs={"left_hand": limb})
+    design = step(client, new_design(client), state).json()
+    assert design["state"]["sequence"]["limbs"]["left_hand"] == limb
+    shown = client.get(f"/api/designs/{design['id']}/motion").json()
+    direct = client.post("/api/compose/sequence", json={"segments": segments,
+                                                        "limbs": {"left_hand": limb["pieces"]}}).json()
+    assert shown["positions"] == direct["positions"]
+    unknown = sequence_state(found, camera, limbs={"left_hand": {**limb, "pieces": [{"window": "nope@0", "at": 0}]}})
+    refused = step(client, client.get(f"/api/designs/{design['id']}").json(), unknown)
+    assert refused.status_code == 404 and "nope" in refused.json()["detail"]
+
+
 def test_designs_of_one_window_still_open_as_they_were(client, camera):
     match = client.post("/api/query/global", json={"points": [[600, 500], [650, 450], [700, 420], [760, 400]],
                                                    "camera": camera.to_json(), "space": "ground"}).json()["matches"][0]
@@ -91,7 +115,7 @@ def test_bad_sequence_states_are_refused(client, found, camera):
             (sequence_state(found, camera, segments=[{**segment, "clip": "nope"}]), 404, "nope"),
             (sequence_state(found, camera, segments=[{**segment, "start": 5000, "stop": 5010}]), 422, "no frames"),
             ({**sequence_state(found, camera), "limbs": {"head": {"window": "02_01@0", "stroke": [],
-                                                                  "camera": camera.to_json()}}}, 422, "not available"),
+                                                                  "camera": camera.to_json()}}}, 422, "sequence.limbs"),
             ({**sequence_state(found, camera), "global": {"window": "02_01@0", "placement": {}, "stroke": [],
                                                           "camera": camera.to_json()}}, 422, "not both")]:
         answer = step(client, design, state)
@@ -159,7 +183,7 @@ def test_bad_edit_queries_are_refused(client, found, camera):
 def test_an_extension_past_a_minute_is_refused(client, camera):
     at = {"translation": [0.0, 0.0, 0.0], "yaw": 0.0}
     segments = [{"clip": "14_02", "start": 0, "stop": 1356, "placement": at},
-                {"clip": "14_06", "start": 0, "stop": 390, "placement": at}]  # 58.2 s
+                {"clip": "14_06", "start": 0, "stop": 444, "placement": at}]  # 60 s: no frame more
     stroke = camera.project(np.c_[np.zeros(20), np.zeros(20), np.linspace(0, 5, 20)])[0].tolist()
     answer = client.post("/api/query/extend", json={"segments": segments, "points": stroke,
                                                     "camera": camera.to_json()})

@@ -69,7 +69,8 @@ def add_step(design_id: DesignId, body: models.NewStep, store: Store, db: Db) ->
 
 
 def _check_sequence(db: Database, sequence: models.SequenceState) -> None:
-    """422 past ``MAX_SECONDS`` or for frames a clip does not have, 404 for an unknown clip."""
+    """422 past ``MAX_SECONDS`` or for frames a clip does not have, 404 for an unknown clip or a
+    limb's unknown window."""
     sequence_routes.check_length(db, sequence.segments)
     frames = {clip.id: clip.frames for clip in db.clips}
     for i, s in enumerate(sequence.segments):
@@ -78,6 +79,9 @@ def _check_sequence(db: Database, sequence: models.SequenceState) -> None:
         if not s.start < s.stop <= frames[s.clip]:
             raise HTTPException(422, f"segment {i}: no frames {s.start}:{s.stop} in clip {s.clip} "
                                      f"({frames[s.clip]} frames)")
+    for limb in sequence.limbs.values():
+        for piece in limb.pieces:
+            window_index(db, piece.window)
 
 
 @router.put("/{design_id}/camera", response_model=models.Design)

@@ -258,17 +258,45 @@ class SequenceShadow(Strict):
     exact: bool = Field(False, strict=True)
 
 
+Pieces = Annotated[list[Piece], Field(min_length=1, max_length=MAX_SEGMENTS)]
+
+
+class LimbSequenceShadow(Strict):
+    """A limb sequence match as a design keeps it (``POST /api/query/sequence`` with a limb)."""
+
+    segments: Segments
+    limbs: dict[Limb, Annotated[list[Piece], Field(max_length=MAX_SEGMENTS)]]
+    limb: Limb
+    pieces: Pieces
+    span: tuple[Natural, Natural]
+    distance: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
+    polyline: Stroke
+    path: Annotated[list[tuple[Metres, Metres, Metres]], Field(max_length=MAX_STROKE_POINTS)]
+    bound: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)] | None = None
+    exact: bool = Field(False, strict=True)
+
+
+class SequenceLimbState(Strict):
+    """A limb grafted over a sequence design: its pieces, the stroke and camera its shadows answer."""
+
+    pieces: Pieces
+    stroke: Stroke
+    camera: Camera
+    matches: Annotated[list[LimbSequenceShadow], Field(max_length=MAX_MATCHES)] = []
+
+
 class SequenceState(Strict):
     """A design that is a sequence of clip segments: the segments applied, the stroke and camera the
     shadows answer, the shadows (``matches``: whole sequences; the chosen one is the match whose
-    segments are ``segments``), and ``segment``, the index whose alternatives the matches are (None:
-    they are sequences for the whole stroke)."""
+    segments are ``segments``), ``segment``, the index whose alternatives the matches are (None:
+    they are sequences for the whole stroke), and the limbs grafted over it (their pieces)."""
 
     segments: Segments
     stroke: Stroke
     camera: Camera
     matches: Annotated[list[SequenceShadow], Field(max_length=MAX_MATCHES)] = []
     segment: Natural | None = None
+    limbs: dict[Limb, SequenceLimbState] = {}
 
     @model_validator(mode="after")
     def _segment_exists(self):
@@ -277,7 +305,7 @@ class SequenceState(Strict):
         return self
 
     def design(self) -> SequenceDesign:
-        return SequenceDesign(segments=self.segments)
+        return SequenceDesign(segments=self.segments, limbs={limb: s.pieces for limb, s in self.limbs.items()})
 
 
 class DesignState(Strict):
@@ -297,7 +325,7 @@ class DesignState(Strict):
         if self.sequence is not None and self.global_ is not None:
             raise ValueError("a design is one window (global) or a sequence, not both")
         if self.sequence is not None and self.limbs:
-            raise ValueError("limbs over a sequence of segments are not available yet: give limbs {}")
+            raise ValueError("a sequence design keeps its limbs (pieces) in sequence.limbs: give limbs {}")
         return self
 
     @model_serializer(mode="wrap")
