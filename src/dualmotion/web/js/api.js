@@ -4,6 +4,7 @@
 //
 //   const { matches } = await queryGlobal({ points, camera, partial: true });
 //   const motion = await compose({ global: { window, placement }, limbs: {} });
+//   const { sequences } = await querySequence({ points, camera, partial: false });
 
 export class ApiError extends Error {
   constructor(message, status) {
@@ -67,6 +68,25 @@ export const queryOneStageLimb = ({ limb, points, camera, design, partial, signa
 
 export const compose = (choice) => post('/api/compose', choice);
 export const exportGlb = (choice) => post('/api/export.glb', choice, { bytes: true });
+
+// Sequences of clip segments (a long path): the best for a stroke, other segments for one of
+// them, the best ways on from the end; each answers {sequences: [{segments, distance, polyline, ...}]}.
+export const querySequence = ({ points, camera, partial, signal }) =>
+  post('/api/query/sequence', { points, camera, k: 5, partial }, { signal });
+
+// A limb's pieces over a sequence design (its whole length): sequences of {segments, limbs, limb,
+// pieces, polyline, path, ...}; never partial.
+export const queryLimbSequence = ({ limb, points, camera, design }) =>
+  post('/api/query/sequence', { points, camera, limb, design, k: 5, partial: false });
+
+export const querySegment = ({ segments, index, camera }) => post('/api/query/segment', { segments, index, camera, k: 5 });
+
+export const queryExtend = ({ segments, points, camera, partial, signal }) =>
+  post('/api/query/extend', { segments, points, camera, k: 5, partial }, { signal });
+
+// A sequence design is {segments, limbs: {limb: [{window, at, frames}]}}.
+export const composeSequence = (design) => post('/api/compose/sequence', design);
+export const exportSequenceGlb = (design) => post('/api/export/sequence.glb', design, { bytes: true });
 
 function fileForm(file) {
   const form = new FormData();

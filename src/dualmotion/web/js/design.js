@@ -19,7 +19,7 @@ const STORAGE_KEY = 'dualmotion.design';
 const NAME_TIME = { month: 'short', day: 'numeric', hour: '2-digit', minute: '2-digit' };
 
 export const emptyState = (mode = 'two-stage') => ({
-  mode, stage: 'global', limb: 'left_hand', global: null, limbs: {}, camera_state: {},
+  mode, stage: 'global', limb: 'left_hand', global: null, limbs: {}, sequence: null, camera_state: {},
 });
 
 /**

@@ -19,13 +19,18 @@ import { LiveQuery } from './live_query.js';
 import { CharacterView, bindMannequinToggle, mannequinWanted, withGlb } from './mannequin_view.js';
 import { bindLoadDialog, showLoadDialog } from './load_dialog.js';
 import { applyLocalCamera, defaultLocalCamera, isLocalCamera, localPose, orbitLocal, zoomLocal } from './local_camera.js';
-import { MotionCache, choiceOf, choiceWith } from './motions.js';
+import { MotionCache, choiceOf, choiceWith, sequenceWith } from './motions.js';
 import { Overlay } from './overlay.js';
 import { Player } from './player.js';
 import { ReferenceView } from './reference_view.js';
 import { bindSaveDialog } from './save_dialog.js';
 import { cameraJson, createScene } from './scene.js';
 import { anchorPath } from './screen_path.js';
+import { SegmentBar } from './segment_bar.js';
+import {
+  ONE_WINDOW_METRES, appliedKey, comOnScreen, designSegments, groundLength, junctionFrames, matchKey, segmentAtPoint,
+  segmentMarks, startsAtEnd,
+} from './sequence.js';
 import { Shadows } from './shadows.js';
 import { StrokeInput } from './stroke_input.js';
 import { Timeline } from './timeline.js';
@@ -33,6 +38,7 @@ import { initToasts, toast, toastError } from './toast.js';
 import { bindToolbar, renderToolbar } from './toolbar.js';
 
 const LIMB_NAMES = { head: 'head', left_hand: 'left hand', right_hand: 'right hand', left_foot: 'left foot', right_foot: 'right foot' };
+const QUERY_TIMES = 200; // the latest queries' times kept for the test hook
 
 const $ = (id) => document.querySelector(`[data-testid="${id}"]`);
 const canvas = $('canvas');
@@ -43,6 +49,7 @@ const shadows = new Shadows();
 const timeline = new Timeline(view.scene);
 const limbPath = new LimbPath(view.scene);
 const reference = new ReferenceView(view.scene, $('reference'));
+const segmentBar = new SegmentBar($('segments'), (i) => run(selectSegment)(i));
 initToasts($('toasts'));
 
 let state = emptyState();
@@ -64,6 +71,7 @@ let stroke = null; // the drawn stroke of the current context, anchored (see scr
 let session = null; // the stroke being drawn: { context, camera, points, live }
 let refused = false; // the stroke being drawn cannot be matched here (said once, then ignored)
 let pending = 0;
+const queryTimes = []; // { kind, partial, server, total } in ms: the engine's time and the page's wait
 
 const design = new DesignStore({
   changed: designChanged,
@@ -83,7 +91,20 @@ function context() {
   return state.stage === 'local' ? { kind: 'local', limb: state.limb } : { kind: 'global' };
 }
 
-const record = (c) => (c.kind === 'global' ? state.global : state.limbs[c.limb] ?? null);
+function record(c) {
+  if (c.kind === 'global') return state.sequence ?? state.global;
+  return (state.sequence ? state.sequence.limbs?.[c.limb] : state.limbs[c.limb]) ?? null;
+}
+
+/** What a context has applied, as the shadows know it (matchKey): a window, a sequence's segments,
+ * or a limb's pieces over a sequence. */
+function chosenKey(c) {
+  if (c.kind === 'global') return appliedKey(state);
+  const r = record(c);
+  return !r ? null : state.sequence ? JSON.stringify(r.pieces) : r.window;
+}
+// A query's matches: windows, or sequences of segments.
+const found = (result) => result.matches ?? result.sequences;
 const onGround = (c) => c.kind === 'global';
 // Global shadows stay on the ground as the camera moves, a limb's on its 3-D path (body frame or world).
 const anchoring = (c) => ({ onGround: onGround(c), along3d: c.kind !== 'global' });
@@ -110,7 +131,16 @@ function syncShadows() {
 
 // ---- motions ----
 
-const motions = new MotionCache((choice) => track(api.compose(choice)).then((m) => withGlb(m, () => track(api.exportGlb(choice)))));
+const motions = new MotionCache((choice) => (choice.segments
+  ? track(api.composeSequence(choice)).then((m) => withGlb(m, () => track(api.exportSequenceGlb(choice))))
+  : track(api.compose(choice)).then((m) => withGlb(m, () => track(api.exportGlb(choice))))));
+
+/** The design's motion when it is the applied sequence's (not one still being replaced), else null. */
+function sequenceMotion() {
+  const segments = state.sequence?.segments;
+  if (!segments || !motion) return null;
+  return motion.frames === segments.reduce((n, s) => n + s.stop - s.start, 0) ? motion : null;
+}
 
 let motionToken = 0;
 
@@ -142,7 +172,9 @@ function showCharacter() {
   }
   if (m) player.load(m.frames, m.fps);
   else player.load(0, 30);
-  if (m && ui.timeline) timeline.show(m, ui.interval);
+  // A sequence's junctions: the shown candidate's, or the design's.
+  const segments = m === preview ? shadows.matches[ui.hovered]?.segments : state.sequence?.segments;
+  if (m && ui.timeline) timeline.show(m, ui.interval, segments ? junctionFrames(segments) : []);
   else timeline.hide();
   const c = context();
   if (m && c.kind !== 'global') limbPath.show(m, c.limb, c.kind === 'local');
@@ -154,31 +186,63 @@ function showCharacter() {
 
 // ---- strokes and choices ----
 
-function startStroke() {
+function startStroke(first) {
   const c = context();
   if (c.kind !== 'global' && !motion) {
     toast('Draw where the character should go first.');
     return null;
   }
   const camera = contextCamera(c);
-  const send = (points, partial, signal) => track(query(c, points, camera, partial, signal));
+  const extending = extendable(c, camera, first);
+  const send = (points, partial, signal) => track(query(c, points, camera, partial, signal, extending));
   const live = new LiveQuery(send, {
-    partial: (result) => shadows.set(result.matches, camera, anchoring(c)),
+    partial: (result) => result && shadows.set(found(result), camera, anchoring(c)),
     error: toastError,
   });
   ui.hovered = -1;
   preview = null;
   shadows.clear();
   stroke = null;
-  return { context: c, camera, points: [], live };
+  return { context: c, camera, points: [], live, extending };
 }
 
-/** A limb's candidates are judged as they will move once grafted onto the current design. */
-function query(c, points, camera, partial, signal) {
-  if (c.kind === 'global') return api.queryGlobal({ points, camera, partial, signal });
+/** The segments a path stroke starting at `first` goes on from (it starts at the character's
+ * last position), or null for a new path. */
+function extendable(c, camera, first) {
+  if (c.kind !== 'global' || state.mode !== 'two-stage' || !motion || preview) return null;
+  if (!startsAtEnd(comOnScreen(motion, camera), first)) return null;
+  return designSegments(state, motion.frames);
+}
+
+/** A limb's candidates are judged as they will move once grafted onto the current design; a path
+ * longer than one window covers is matched by sequences of segments (two-stage), a path drawn on
+ * from the character's last position by sequences going on from there. */
+function query(c, points, camera, partial, signal, extending) {
+  if (c.kind === 'global') {
+    if (extending) return timed('extend', partial, api.queryExtend({ segments: extending, points, camera, partial, signal }));
+    if (state.mode === 'two-stage' && groundLength(points, camera) > ONE_WINDOW_METRES) {
+      return timed('sequence', partial, api.querySequence({ points, camera, partial, signal }));
+    }
+    return timed('global', partial, api.queryGlobal({ points, camera, partial, signal }));
+  }
   const design = choiceOf(state);
-  if (c.kind === 'local') return api.queryLocal({ limb: c.limb, points, camera, design, partial, signal });
-  return api.queryOneStageLimb({ limb: c.limb, points, camera, design, partial, signal });
+  if (c.kind === 'local' && state.sequence) {
+    // A limb over a sequence is matched once the stroke is whole (the engine has no partial match).
+    if (partial) return Promise.resolve(null);
+    return timed('limb-sequence', false, api.queryLimbSequence({ limb: c.limb, points, camera, design }));
+  }
+  if (c.kind === 'local') return timed('local', partial, api.queryLocal({ limb: c.limb, points, camera, design, partial, signal }));
+  return timed('one-stage-limb', partial, api.queryOneStageLimb({ limb: c.limb, points, camera, design, partial, signal }));
+}
+
+/** Keep how long a query took, on the server and for the page, for the test hook. */
+function timed(kind, partial, request) {
+  const start = performance.now();
+  return request.then((result) => {
+    queryTimes.push({ kind, partial, server: result.elapsed_ms, total: performance.now() - start });
+    if (queryTimes.length > QUERY_TIMES) queryTimes.shift();
+    return result;
+  });
 }
 
 async function endStroke(points) {
@@ -194,14 +258,31 @@ async function endStroke(points) {
     return;
   }
   if (!result) return;
-  if (!result.matches.length) {
+  const matches = found(result);
+  if (!matches.length) {
     toast('No motion matches that stroke. Try a longer, simpler one.');
     syncShadows();
     return;
   }
-  const best = result.matches[0];
-  const entry = { window: best.window, stroke: points, camera: s.camera, matches: result.matches };
-  if (s.context.kind === 'global') state = { ...state, global: { ...entry, placement: best.placement } };
+  const best = matches[0];
+  if (best.limb) {
+    const limb = { pieces: best.limbs[best.limb], stroke: points, camera: s.camera, matches };
+    state = { ...state, sequence: { ...state.sequence, limbs: { ...state.sequence.limbs, [best.limb]: limb } } };
+    commit(`${LIMB_NAMES[best.limb]} stroke`);
+    return;
+  }
+  if (best.segments) {
+    // Limbs stay on: a window design's as a piece each from the first frame.
+    const sequence = { ...sequenceWith(state, best.segments), stroke: points, camera: s.camera, matches, segment: null };
+    state = { ...state, global: null, limbs: {}, sequence };
+    commit(s.extending ? 'Extend the path' : 'Path stroke');
+    return;
+  }
+  const entry = { window: best.window, stroke: points, camera: s.camera, matches };
+  if (s.context.kind === 'global' && Object.keys(state.sequence?.limbs ?? {}).length) {
+    toast('The limbs over the long path were left out: a path of one window takes limbs of one window.');
+  }
+  if (s.context.kind === 'global') state = { ...state, sequence: null, global: { ...entry, placement: best.placement } };
   else state = { ...state, limbs: { ...state.limbs, [s.context.limb]: entry } };
   commit(s.context.kind === 'global' ? 'Path stroke' : `${LIMB_NAMES[s.context.limb]} stroke`);
 }
@@ -210,10 +291,43 @@ function choose(i) {
   const c = context();
   const r = record(c);
   const match = shadows.matches[i];
-  if (!r || !match || match.window === r.window) return;
-  if (c.kind === 'global') state = { ...state, global: { ...r, window: match.window, placement: match.placement } };
+  if (!r || !match || matchKey(match) === chosenKey(c)) return;
+  if (match.limb) state = { ...state, sequence: { ...state.sequence, limbs: { ...state.sequence.limbs, [c.limb]: { ...r, pieces: match.limbs[c.limb] } } } };
+  else if (match.segments) state = { ...state, sequence: sequenceWith(state, match.segments) };
+  else if (c.kind === 'global') state = { ...state, global: { ...r, window: match.window, placement: match.placement } };
   else state = { ...state, limbs: { ...state.limbs, [c.limb]: { ...r, window: match.window } } };
   commit(`Choose ${c.kind === 'global' ? 'path' : LIMB_NAMES[c.limb]} candidate ${i + 1}`);
+}
+
+/** The segment of the applied sequence a tap on its path selects, and how near it passed, or null. */
+function segmentTapped(point) {
+  const m = sequenceMotion();
+  if (!m || context().kind !== 'global') return null;
+  return segmentAtPoint(state.sequence.segments, comOnScreen(m, contextCamera(context())), point);
+}
+
+/** A tap: on another shadow, take it; on the applied sequence's path (or its own shadow), select that segment. */
+function tap(point) {
+  const near = shadows.nearest(point);
+  const segment = segmentTapped(point);
+  const onApplied = near.index >= 0 && matchKey(shadows.matches[near.index]) === chosenKey(context());
+  if (segment && (near.index < 0 || onApplied || segment.distance <= near.distance)) run(selectSegment)(segment.index);
+  else if (near.index >= 0) choose(near.index);
+}
+
+/** Offer other motions for segment `i` of the applied sequence alone, the others kept: its shadows. */
+async function selectSegment(i) {
+  const r = state.sequence;
+  if (!r) return;
+  // The stroke's camera, so the new shadows' pixels mean what the stroke's do.
+  const result = await track(timed('segment', false, api.querySegment({ segments: r.segments, index: i, camera: r.camera })));
+  if (state.sequence !== r) return; // changed meanwhile: this answer is about another design
+  if (!result.sequences.length) {
+    toast(`No other motion fits segment ${i + 1}.`);
+    return;
+  }
+  state = { ...state, sequence: { ...r, matches: result.sequences, segment: i } };
+  commit(`Other motions for segment ${i + 1}`);
 }
 
 /** Show the new state at once and record it as an undo step. */
@@ -233,8 +347,7 @@ function hover(point) {
   ui.hovered = i;
   refreshUi();
   const match = shadows.matches[i];
-  const r = record(context());
-  if (!match || match.window === r?.window) {
+  if (!match || matchKey(match) === chosenKey(context())) {
     preview = null;
     showCharacter();
     return;
@@ -279,7 +392,7 @@ function applyState(next, restoreView) {
     state.stage = stage;
     state.limb = limb;
   }
-  if (state.mode === 'one-stage' || !state.global) state.stage = 'global';
+  if (state.mode === 'one-stage' || !(state.global || state.sequence)) state.stage = 'global';
   syncShadows();
   refreshMotion();
 }
@@ -375,7 +488,7 @@ let referenceToken = 0; // a newer load, close or design wins over an answer sti
 
 /** Where the reference stands: beside the character's start. */
 function besideCharacter() {
-  const [x, , z] = state.global?.placement.translation ?? [0, 0, 0];
+  const [x, , z] = (state.global ?? state.sequence?.segments[0])?.placement.translation ?? [0, 0, 0];
   return [x + 1.5, 0, z];
 }
 
@@ -448,7 +561,7 @@ new StrokeInput(canvas, {
   strokeMove: (points) => {
     if (refused) return;
     if (!session) {
-      session = startStroke();
+      session = startStroke(points[0]);
       refused = !session;
       if (refused) return;
       refreshUi();
@@ -467,10 +580,7 @@ new StrokeInput(canvas, {
     session = null;
     syncShadows();
   },
-  tap: (point) => {
-    const i = shadows.hit(point);
-    if (i >= 0) choose(i);
-  },
+  tap,
   hover: (point) => hover(point),
   orbit: (dx, dy) => {
     if (state.stage === 'local') orbitLocal(ui.localCam, dx, dy);
@@ -503,6 +613,7 @@ function hintText() {
   if (record(c)) return '';
   if (c.kind === 'global') return 'Draw where the character should go';
   if (!motion) return 'Choose Path and draw where the character should go first';
+  if (c.kind === 'local' && state.sequence) return `Draw how the ${LIMB_NAMES[c.limb]} should move around the body, over the whole motion`;
   if (c.kind === 'local') return `Draw how the ${LIMB_NAMES[c.limb]} should move around the body`;
   return `Draw the ${LIMB_NAMES[c.limb]}'s path on the moving character`;
 }
@@ -513,13 +624,13 @@ function refreshUi() {
     tool: ui.tool, stage: state.stage, mode: state.mode,
     target: state.mode === 'one-stage' ? ui.target : state.limb,
     canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
-    canSave: !!design.id && !!state.global, canLocal: !!motion, overShadow: ui.hovered >= 0,
+    canSave: !!design.id && !!(state.global || state.sequence), canLocal: !!motion, overShadow: ui.hovered >= 0,
   });
   const hint = $('hint');
   hint.textContent = hintText();
   hint.hidden = !hint.textContent;
   const caption = $('candidate');
-  caption.textContent = session ? '' : candidateText(shadows.matches, ui.hovered, record(c)?.window);
+  caption.textContent = session ? '' : candidateText(shadows.matches, ui.hovered, chosenKey(c));
   caption.hidden = !caption.textContent;
   const where = c.kind === 'global' ? 'Global stage' : c.kind === 'local' ? `Local stage · ${LIMB_NAMES[c.limb]}` : `One-stage · ${LIMB_NAMES[c.limb]}`;
   const saved = !design.id ? 'not saved yet' : ui.saving ? 'saving…' : 'saved';
@@ -543,9 +654,14 @@ function animate(now) {
   reference.update(dt, player.playing);
   view.render();
   if (reference.motion) view.renderInset(reference.rect(canvas), reference.camera);
-  overlay.draw(view.size, view.renderer.getPixelRatio(), contextCamera(context()), {
-    shadows, chosen: session ? null : record(context())?.window, hovered: ui.hovered, live: session?.points, stroke,
+  const c = context();
+  const camera = contextCamera(c);
+  const sequence = c.kind === 'global' && !preview ? sequenceMotion() : null;
+  overlay.draw(view.size, view.renderer.getPixelRatio(), camera, {
+    shadows, chosen: session ? null : chosenKey(c), hovered: ui.hovered, live: session?.points, stroke,
+    marks: sequence && segmentMarks(state.sequence.segments, comOnScreen(sequence, camera), state.sequence.segment),
   });
+  segmentBar.render(c.kind === 'global' ? state.sequence?.segments ?? null : null, state.sequence?.segment ?? null, f);
   renderControls(document.querySelector('.controls'), {
     playing: player.playing, frame: f, frames: player.frames, timeline: ui.timeline,
     interval: ui.interval, radius: ui.localCam.distance, stage: state.stage,
@@ -561,15 +677,22 @@ window.dualmotion = Object.freeze({
       mode: state.mode, stage: state.stage, limb: state.limb, target: ui.target, tool: ui.tool,
       context: c.kind, design: design.id, revision: design.design?.revision ?? null,
       canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
-      shadows: shadows.count, shadowWindows: shadows.matches.map((m) => m.window),
+      shadows: shadows.count, shadowWindows: shadows.matches.map(matchKey),
+      shadowKind: !shadows.count ? null : shadows.matches[0].segments ? 'sequence' : 'window',
       shadowPaths: shadows.screen, hovered: ui.hovered, limbPath: limbPath.onScreen(contextCamera(c)),
       previewing: preview && character?.motion === preview ? shadows.matches[ui.hovered]?.window ?? null : null,
+      sequence: !state.sequence ? null : {
+        segments: state.sequence.segments, segment: state.sequence.segment, junctions: junctionFrames(state.sequence.segments),
+        key: appliedKey(state), path: sequenceMotion() && comOnScreen(sequenceMotion(), contextCamera(c)),
+        limbs: Object.fromEntries(Object.entries(state.sequence.limbs ?? {}).map(([l, r]) => [l, r.pieces])),
+      },
+      queryTimes,
       chosen: { global: state.global?.window ?? null, limbs: Object.fromEntries(Object.entries(state.limbs).map(([l, r]) => [l, r.window])) },
       placement: state.global?.placement ?? null,
       frame: player.frame, frames: player.frames, playing: player.playing,
       character: !character ? null : character.motion === rest ? 'rest' : character.motion === preview ? 'preview' : 'motion',
       mannequin: !!character?.showingMannequin,
-      timelineGhosts: timeline.count, reference: reference.motion ? reference.motion.frames : 0,
+      timelineGhosts: timeline.count, timelineJunctions: timeline.junctionCount, reference: reference.motion ? reference.motion.frames : 0,
       pending: pending + design.busy + (design.cameraState ? 1 : 0), drawing: !!session, hint: $('hint').hidden ? '' : $('hint').textContent,
       camera: contextCamera(c), canvas: { width: view.size.width, height: view.size.height },
     });

@@ -1,4 +1,4 @@
-// Which windows a design state has chosen (the API's DesignChoice), and the
+// Which windows a design state has chosen (the API's DesignChoice, or a sequence design), and the
 // motions they make, fetched once: the cache answers hovering back and forth
 // over shadows, undo and redo without asking the server again.
 //
@@ -6,18 +6,34 @@
 //   const motion = await motions.get(choiceOf(state));
 //   await motions.get(choiceWith(state, { kind: 'local', limb: 'left_hand' }, match));
 
+import { sequenceLimbs, segmentFrames } from './sequence.js';
+
 const SIZE = 24;
 
-/** The DesignChoice of a design state, or null before the body's path is chosen. */
+/** The state's sequence (or a new one) with other segments, its limbs kept where they still fit. */
+export function sequenceWith(state, segments) {
+  const frames = segmentFrames(segments).reduce((a, b) => a + b, 0);
+  return { ...state.sequence, segments, limbs: sequenceLimbs(state, frames) };
+}
+
+/** The DesignChoice of a design state (a sequence design's {segments, limbs: {limb: pieces}}), or
+ * null before the body's path is chosen. */
 export function choiceOf(state) {
+  if (state.sequence) {
+    const limbs = Object.fromEntries(Object.entries(state.sequence.limbs ?? {}).map(([limb, r]) => [limb, r.pieces]));
+    return { segments: state.sequence.segments, limbs };
+  }
   if (!state.global) return null;
   const limbs = Object.fromEntries(Object.entries(state.limbs).map(([limb, r]) => [limb, r.window]));
   return { global: { window: state.global.window, placement: state.global.placement }, limbs };
 }
 
-/** The state's choice with one candidate swapped in, for the body (`kind: 'global'`) or a limb. */
+/** The state's choice with one candidate swapped in, for the body (`kind: 'global'`: a window or a
+ * sequence) or a limb. */
 export function choiceWith(state, context, match) {
   const choice = choiceOf(state);
+  if (match.limb) return { segments: match.segments, limbs: match.limbs };
+  if (match.segments) return choiceOf({ ...state, global: null, sequence: sequenceWith(state, match.segments) });
   if (context.kind === 'global') {
     return { global: { window: match.window, placement: match.placement }, limbs: choice?.limbs ?? {} };
   }

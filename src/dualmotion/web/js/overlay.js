@@ -1,15 +1,17 @@
 // The 2-D layer over the WebGL canvas: the stroke being drawn (smoothed for
-// display only), the stroke of the current stage once drawn, and the
-// shadows. Sized in CSS pixels like the canvas beneath, drawn at the device
+// display only), the stroke of the current stage once drawn, the shadows,
+// and a sequence's junctions and selected segment. Sized in CSS pixels like the canvas beneath, drawn at the device
 // pixel ratio so lines stay sharp.
 //
 //   const overlay = new Overlay(canvasElement);
-//   overlay.draw(size, dpr, camera, { shadows, chosen, hovered, live, stroke });
+//   overlay.draw(size, dpr, camera, { shadows, chosen, hovered, live, stroke, marks });
 
 import { pathOnScreen, smoothPath } from './screen_path.js';
 
 const INK = 'rgba(31, 38, 51, 0.9)';
 const INK_DONE = 'rgba(31, 38, 51, 0.45)';
+const SELECTED = 'rgba(217, 72, 15, 0.35)';
+const JUNCTION = 'rgb(217, 72, 15)';
 
 export class Overlay {
   constructor(element) {
@@ -17,8 +19,9 @@ export class Overlay {
     this.ctx = element.getContext('2d');
   }
 
-  /** `live`: raw points being drawn, or null; `stroke`: the anchored stroke of the stage, or null. */
-  draw({ width, height }, dpr, camera, { shadows, chosen, hovered, live, stroke }) {
+  /** `live`: raw points being drawn, or null; `stroke`: the anchored stroke of the stage, or null;
+   * `marks`: a sequence's selected stretch and junctions on screen (sequence.js segmentMarks), or null. */
+  draw({ width, height }, dpr, camera, { shadows, chosen, hovered, live, stroke, marks }) {
     const { element, ctx } = this;
     if (element.width !== Math.round(width * dpr) || element.height !== Math.round(height * dpr)) {
       element.width = Math.round(width * dpr);
@@ -28,6 +31,7 @@ export class Overlay {
     ctx.clearRect(0, 0, width, height);
     shadows.layout(camera);
     shadows.draw(ctx, { chosen, hovered });
+    if (marks) drawMarks(ctx, marks);
     const points = live ? smoothPath(live) : stroke && pathOnScreen(stroke, camera);
     if (!points || points.length < 2) return;
     ctx.save();
@@ -41,4 +45,29 @@ export class Overlay {
     ctx.stroke();
     ctx.restore();
   }
+}
+
+/** The selected segment's stretch of the path, wide and bright; a ring where two segments meet. */
+function drawMarks(ctx, { stretch, junctions }) {
+  ctx.save();
+  ctx.lineCap = 'round';
+  ctx.lineJoin = 'round';
+  if (stretch && stretch.length > 1) {
+    ctx.lineWidth = 9;
+    ctx.strokeStyle = SELECTED;
+    ctx.beginPath();
+    ctx.moveTo(stretch[0][0], stretch[0][1]);
+    for (const [x, y] of stretch.slice(1)) ctx.lineTo(x, y);
+    ctx.stroke();
+  }
+  ctx.lineWidth = 3;
+  ctx.strokeStyle = JUNCTION;
+  ctx.fillStyle = '#fff';
+  for (const [x, y] of junctions) {
+    ctx.beginPath();
+    ctx.arc(x, y, 7, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.stroke();
+  }
+  ctx.restore();
 }

@@ -8,9 +8,10 @@
 //   shadows.set(matches, cameraJson, { onGround: true });  // or along3d: each match's 3-D path
 //   shadows.layout(currentCameraJson);
 //   const i = shadows.hit([x, y]);            // -1 when nothing is near
-//   shadows.draw(ctx, { chosen: 'clip@40', hovered: i });
+//   shadows.draw(ctx, { chosen: 'clip@40', hovered: i });  // chosen: the applied match's matchKey
 
 import { anchorPath, distanceToPath, pathOnScreen } from './screen_path.js';
+import { matchKey } from './sequence.js';
 
 const HIT_TOLERANCE = 16; // CSS pixels: generous for fingers
 const COLOR = [15, 118, 110]; // teal, apart from the ink of the stroke and the blue UI
@@ -44,14 +45,19 @@ export class Shadows {
   }
 
   hit(point) {
-    let best = -1;
-    let bestDistance = HIT_TOLERANCE;
+    return this.nearest(point).index;
+  }
+
+  /** The shadow nearest a pixel within reach of a finger, and how near: { index: -1 } if none. */
+  nearest(point) {
+    let index = -1;
+    let distance = HIT_TOLERANCE;
     this.screen.forEach((points, i) => {
       if (!points || points.length === 0) return;
       const d = distanceToPath(points, point);
-      if (d < bestDistance) [best, bestDistance] = [i, d];
+      if (d < distance) [index, distance] = [i, d];
     });
-    return best;
+    return { index, distance };
   }
 
   draw(ctx, { chosen, hovered }) {
@@ -62,7 +68,7 @@ export class Shadows {
     for (let i = this.screen.length - 1; i >= 0; i--) {
       const points = this.screen[i];
       if (!points || points.length < 2) continue;
-      const isChosen = this.matches[i].window === chosen;
+      const isChosen = matchKey(this.matches[i]) === chosen;
       const strength = 1 - i * 0.16;
       ctx.lineWidth = (i === 0 ? 4 : 2.75) + (i === hovered ? 2 : 0);
       ctx.strokeStyle = rgba(isChosen ? CHOSEN : COLOR, i === hovered ? 1 : strength);

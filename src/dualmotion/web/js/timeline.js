@@ -1,42 +1,60 @@
 // The timeline visualisation (paper Fig. 10, control panel): frames sampled
 // from the motion every `interval` frames, overlaid in the main view as
 // semi-transparent skeletons; the animated character itself is the
-// highlighted frame.
+// highlighted frame. A sequence's junctions (the first frame of each segment
+// after the first) get a ghost of their own, in the shadows' chosen colour.
 //
 //   const timeline = new Timeline(scene);
 //   timeline.show(motion, 10);   // ghosts at frames 0, 10, 20, ...
+//   timeline.show(motion, 10, [87, 187]);   // and at the junctions of a sequence
 //   timeline.hide();
 
 import { SkeletonView } from './skeleton_view.js';
+
+const JUNCTION = { color: 0xd9480f, jointColor: 0xe8590c, opacity: 0.55 };
 
 export class Timeline {
   constructor(parent) {
     this.parent = parent;
     this.ghosts = [];
+    this.marks = []; // the ghosts standing where two segments of a sequence meet
     this.key = null;
   }
 
-  show(motion, interval) {
-    if (this.key && this.key.motion === motion && this.key.interval === interval) return;
+  show(motion, interval, junctions = []) {
+    const at = junctions.join();
+    if (this.key && this.key.motion === motion && this.key.interval === interval && this.key.at === at) return;
     this.hide();
-    this.key = { motion, interval };
+    this.key = { motion, interval, at };
     for (let f = 0; f < motion.frames; f += interval) {
       // Later frames a little stronger, so the direction of time reads at a glance.
       const opacity = 0.12 + 0.23 * (f / Math.max(1, motion.frames - 1));
-      const ghost = new SkeletonView(motion, { color: 0x6b7a99, jointColor: 0x9aa6bf, opacity });
-      ghost.setFrame(f);
-      this.parent.add(ghost.object);
-      this.ghosts.push(ghost);
+      this.add(motion, f, { color: 0x6b7a99, jointColor: 0x9aa6bf, opacity });
     }
+    for (const f of junctions) this.marks.push(this.add(motion, f, JUNCTION));
+  }
+
+  add(motion, frame, look) {
+    const ghost = new SkeletonView(motion, look);
+    ghost.setFrame(frame);
+    this.parent.add(ghost.object);
+    this.ghosts.push(ghost);
+    return ghost;
   }
 
   hide() {
     for (const ghost of this.ghosts) ghost.dispose();
     this.ghosts = [];
+    this.marks = [];
     this.key = null;
   }
 
   get count() {
-    return this.ghosts.length;
+    return this.ghosts.length - this.marks.length;
+  }
+
+  /** How many junction ghosts are shown. */
+  get junctionCount() {
+    return this.marks.length;
   }
 }
