@@ -14,10 +14,11 @@ import json
 import numpy as np
 import pytest
 
+from test_layout import check_layout
 from test_two_stage import design, session  # noqa: F401 (session: one page for the module, as there)
 
-from driver import (canvas_origin, click_canvas, densify, distance_to, mouse_stroke, project, state, wait_for, wait_idle,
-                    wave_stroke)
+from driver import (DESKTOP, PHONE, canvas_origin, click_canvas, densify, distance_to, mouse_stroke, open_app, project,
+                    state, wait_for, wait_idle, wave_stroke)
 from dualmotion.io import parse_bvh
 
 
@@ -102,6 +103,7 @@ def test_the_timeline_shows_where_segments_meet_and_playback_runs_the_whole_sequ
     page.evaluate("document.querySelectorAll('.toast').forEach((t) => t.remove())")
     page.wait_for_timeout(400)
     page.screenshot(path=artifacts / "long-design.png")
+    check_layout(page, DESKTOP)  # the segment bar overlaps no other control
     page.get_by_test_id("timeline").uncheck()
     page.get_by_test_id("play").click()
 
@@ -220,3 +222,22 @@ def test_save_downloads_a_bvh_of_the_whole_sequence(session, server, tmp_path):
     with page.expect_download() as download:
         page.get_by_test_id("save-glb").click()
     assert download.value.suggested_filename.endswith(".glb")
+
+
+def test_a_long_design_fits_a_phone(browser, server, artifacts):
+    page = open_app(browser, server.url + "?mode=two-stage", PHONE)
+    x0, y0 = canvas_origin(page)
+    page.mouse.move(x0 + 195, y0 + 300)
+    page.mouse.wheel(0, 700)  # zoom out: the whole route on a narrow screen
+    s = wait_idle(page)
+    points = densify(project(s["camera"], route()))
+    assert all(0 < x < s["canvas"]["width"] and 0 < y < s["canvas"]["height"] for x, y in points)
+    mouse_stroke(page, points)
+    s = wait_for(page, "s.sequence !== null && s.design !== null")
+    page.get_by_test_id("timeline").check()
+    wait_for(page, "s.timelineJunctions > 0")
+    page.evaluate("document.querySelectorAll('.toast').forEach((t) => t.remove())")
+    check_layout(page, PHONE)
+    page.screenshot(path=artifacts / "phone-long-design.png")
+    assert page.errors == []
+    page.context.close()
