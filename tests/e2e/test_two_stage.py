@@ -71,7 +71,10 @@ def test_clicking_the_second_shadow_chooses_it_and_the_character_walks_along_it(
     on_screen = project(facts["stroke_camera"], com)
     polyline = saved["state"]["global"]["matches"][1]["polyline"]
     assert max(distance_to(polyline, p) for p in on_screen) < 1.5
-    facts["body_window"] = second
+    # The design lasts as long as the chosen window: a short clip's is all of it, not 100 frames.
+    frames = saved["state"]["global"]["matches"][1]["frames"]
+    assert motion["frames"] == frames
+    facts["body_window"], facts["body_frames"] = second, frames
 
 
 def test_the_left_hand_drawn_in_the_local_stage_is_grafted_onto_the_body(session, server):
@@ -116,7 +119,11 @@ def test_the_left_hand_drawn_in_the_local_stage_is_grafted_onto_the_body(session
         return (Rotation.from_quat(a.rotations[:, joints].reshape(-1, 4)).inv()
                 * Rotation.from_quat(b.rotations[:, joints].reshape(-1, 4))).magnitude().max()
 
-    assert composite.n_frames == donor.n_frames == 100
+    # The composite is the body's length; the hand's window, at least as long, gives its first frames.
+    hand_frames = next(m["frames"] for m in local["matches"] if m["window"] == second)
+    assert composite.n_frames == body.n_frames == facts["body_frames"]
+    assert donor.n_frames == hand_frames >= composite.n_frames
+    donor = donor.window(0, composite.n_frames)
     assert angle(composite, donor, profile.chain("left_hand")) < 1e-3  # the arm moves as the chosen window's
     assert angle(composite, body, profile.chain("right_hand")) < 1e-3  # the other arm stays the body's
     assert angle(composite, donor, profile.chain("right_hand")) > 0.05
@@ -133,7 +140,7 @@ def test_save_downloads_the_composite_as_a_bvh_that_reads_back(session, server, 
     assert path.suffix == ".bvh"
     saved = parse_bvh(path.read_text())
     api = parse_bvh(server.get(f"api/designs/{state(page)['design']}/export.bvh").text)
-    assert saved.n_frames == 100 and saved.fps == 30
+    assert saved.n_frames == facts["body_frames"] and saved.fps == 30
     assert np.allclose(saved.global_positions(), api.global_positions(), atol=1e-6)
     # The design stays: still listed, still current.
     assert state(page)["design"] in [d["id"] for d in server.get("api/designs").json()]
@@ -143,7 +150,7 @@ def test_save_downloads_the_composite_as_a_bvh_that_reads_back(session, server, 
 def test_three_bvhloader_reads_the_export_with_the_same_joint_positions(session):
     page, facts = session
     ours = parse_bvh(facts["bvh"])
-    frames = [0, 41, 99]
+    frames = [0, ours.n_frames * 41 // 100, ours.n_frames - 1]  # first, early middle, last (0, 41, 99 of 100)
     theirs = page.evaluate(THREE_POSES, [facts["bvh"], frames, 1 / ours.fps])
     assert theirs["names"] == list(ours.skeleton.names)
     # BVHLoader takes the numbers as written, and we write metres: no unit conversion on either side.
