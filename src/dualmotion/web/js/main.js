@@ -111,6 +111,10 @@ const anchoring = (c) => ({ onGround: onGround(c), along3d: c.kind !== 'global' 
 
 /** The camera the server gets for a context: what the main view renders with right now. */
 function contextCamera(c) {
+  // Sized and posed from the view state now, not as the last animation frame left them: before
+  // the first frame (a reload opening a design) the camera is still 1 x 1 and unposed.
+  view.resize();
+  if (c.kind !== 'local') applyGlobalCamera(ui.globalCam, view.camera);
   const inverse = c.kind === 'local' ? localPose(ui.localCam).invert() : view.camera.matrixWorldInverse;
   return cameraJson(view.camera, inverse, view.size);
 }
