@@ -33,7 +33,10 @@ def test_the_play_button_waits_for_a_motion(browser, server):
     s = wait_for(page, "s.chosen.global !== null && s.character === 'motion'")
     assert s["playing"] and play.is_enabled() and frame.is_enabled()
     assert play.get_attribute("aria-label") == "Pause" and play.locator("use").get_attribute("href") == "#i-pause"
-    assert page.get_by_test_id("frame-label").inner_text().endswith("/ 100")
+    # The player counts the applied window's own frames (a short clip's window is all of it).
+    chosen = server.get(f"api/designs/{s['design']}").json()["state"]["global"]["matches"][0]
+    assert chosen["window"] == s["chosen"]["global"] and s["frames"] == chosen["frames"]
+    assert page.get_by_test_id("frame-label").inner_text().endswith(f"/ {chosen['frames']}")
     play.click()
     assert not wait_idle(page)["playing"] and play.get_attribute("aria-label") == "Play"
     assert page.errors == []
