@@ -101,7 +101,9 @@ def test_a_fresh_design_shows_the_character_standing_where_the_first_stroke_goes
     # test_layout.py saves its picture (test-artifacts/*-start.png).
     mouse_stroke(page, path_stroke(s["camera"]))
     s = wait_for(page, "s.chosen.global !== null && s.character === 'motion'")
-    assert s["frames"] == 100
+    # As many frames as the applied window's motion lasts (not always 100: short clips are one window).
+    matches = server.get(f"api/designs/{s['design']}").json()["state"]["global"]["matches"]
+    assert s["frames"] == next(m["frames"] for m in matches if m["window"] == s["chosen"]["global"])
     assert page.errors == []
     page.context.close()
 
