@@ -76,7 +76,11 @@ def test_the_gltf_button_downloads_what_three_poses_like_our_reader(browser, ser
     assert report["issues"]["numErrors"] == 0 and errors_and_warnings(report) == []
 
     ours = parse_bvh(server.get(f"api/designs/{s['design']}/export.bvh").text)
-    frames = [0, 17, 41, 99]
+    # First, two early ones and the last (0, 17, 41, 99 of a 100-frame window), for a window of any length.
+    n = ours.n_frames
+    chosen = server.get(f"api/designs/{s['design']}").json()["state"]["global"]["matches"][0]
+    assert chosen["window"] == s["chosen"]["global"] and n == chosen["frames"]
+    frames = [0, n * 17 // 100, n * 41 // 100, n - 1]
     theirs = page.evaluate(POSE, [base64.b64encode(path.read_bytes()).decode(), list(ours.skeleton.names),
                                   [f / ours.fps for f in frames]])
     assert all(theirs["found"])
