@@ -1,30 +1,56 @@
-"""The caption naming a shadow by its window and its clip's description, on hover and once chosen."""
+"""The caption naming a shadow by its window, its clip's description and how long it lasts, on hover and
+once chosen."""
 
 from __future__ import annotations
 
 from driver import DESKTOP, canvas_origin, lonely_point, mouse_stroke, open_app, path_stroke, state, wait_for
 
 
-def named(match: dict) -> str:
-    """The window and, where the match carries one, the clip's description."""
-    return f"{match['window']} · {match['description']}" if match.get("description") else match["window"]
+def named(match: dict, fps: float) -> str:
+    """The window, the clip's description where the match carries one, and the motion's seconds: a path
+    says nothing of time, so a one-second dash and a three-second walk can lie along the same stroke."""
+    name = f"{match['window']} · {match['description']}" if match.get("description") else match["window"]
+    return f"{name} · {match['frames'] / fps:.1f} s"
 
 
-def test_the_chosen_and_the_hovered_shadow_are_named_with_their_clips_description(browser, server):
+def test_the_chosen_and_the_hovered_shadow_are_named_with_their_clips_description_and_length(browser, server):
+    fps = server.get("api/info").json()["fps"]
     page = open_app(browser, server.url + "?mode=two-stage", DESKTOP)
     caption = page.get_by_test_id("candidate")
     assert caption.is_hidden()  # nothing drawn, nothing to name
     mouse_stroke(page, path_stroke(state(page)["camera"]))
     s = wait_for(page, "s.chosen.global !== null && s.design !== null && s.shadows === 5")
     matches = server.get(f"api/designs/{s['design']}").json()["state"]["global"]["matches"]
-    assert caption.inner_text() == f"Chosen: {named(matches[0])}"
+    assert all(isinstance(m["frames"], int) and m["frames"] > 0 for m in matches)
+    assert caption.inner_text() == f"Chosen: {named(matches[0], fps)}"
     x0, y0 = canvas_origin(page)
     x, y = lonely_point(s["shadowPaths"], 2)
     page.mouse.move(x0 + x, y0 + y)
     page.wait_for_function("() => window.dualmotion.state().hovered === 2")
-    assert caption.inner_text() == f"Candidate 3: {named(matches[2])}"
+    assert caption.inner_text() == f"Candidate 3: {named(matches[2], fps)}"
     page.mouse.move(x0 + 5, y0 + 5)  # off every shadow: back to the chosen one
     page.wait_for_function("() => window.dualmotion.state().hovered === -1")
-    assert caption.inner_text() == f"Chosen: {named(matches[0])}"
+    assert caption.inner_text() == f"Chosen: {named(matches[0], fps)}"
+    assert page.errors == []
+    page.context.close()
+
+
+CAPTION = """async ([matches, hovered, key, fps]) => {
+    const { candidateText } = await import('/js/candidate_label.js');
+    return candidateText(matches, hovered, key, fps);
+}"""
+
+
+def test_the_caption_gives_a_sequences_summed_length_and_leaves_it_out_where_it_is_not_known(browser, server):
+    page = open_app(browser, server.url + "?mode=two-stage", DESKTOP)
+    walk = {"window": "09_03@0", "description": "run", "frames": 33}
+    saved_before_frames = {"window": "02_01@0", "description": "walk"}
+    sequence = {"segments": [{"clip": "02_01", "start": 0, "stop": 100}, {"clip": "09_03", "start": 10, "stop": 43}]}
+    caption = lambda *args: page.evaluate(CAPTION, list(args))  # noqa: E731
+    assert caption([saved_before_frames, walk], 1, None, 30) == "Candidate 2: 09_03@0 · run · 1.1 s"
+    assert caption([sequence], -1, '[{"clip":"02_01","start":0,"stop":100},{"clip":"09_03","start":10,"stop":43}]',
+                   30) == "Chosen: 2 segments · 02_01 → 09_03 · 4.4 s"
+    assert caption([saved_before_frames, walk], 0, None, 30) == "Candidate 1: 02_01@0 · walk"  # an old design's match
+    assert caption([walk], 0, None, None) == "Candidate 1: 09_03@0 · run"  # the rate not known yet
     assert page.errors == []
     page.context.close()

@@ -71,6 +71,7 @@ let stroke = null; // the drawn stroke of the current context, anchored (see scr
 let session = null; // the stroke being drawn: { context, camera, points, live }
 let refused = false; // the stroke being drawn cannot be matched here (said once, then ignored)
 let pending = 0;
+let fps = null; // the database's frame rate (/api/info), for the caption's seconds
 const queryTimes = []; // { kind, partial, server, total } in ms: the engine's time and the page's wait
 
 const design = new DesignStore({
@@ -634,7 +635,7 @@ function refreshUi() {
   hint.textContent = hintText();
   hint.hidden = !hint.textContent;
   const caption = $('candidate');
-  caption.textContent = session ? '' : candidateText(shadows.matches, ui.hovered, chosenKey(c));
+  caption.textContent = session ? '' : candidateText(shadows.matches, ui.hovered, chosenKey(c), fps);
   caption.hidden = !caption.textContent;
   const where = c.kind === 'global' ? 'Global stage' : c.kind === 'local' ? `Local stage · ${LIMB_NAMES[c.limb]}` : `One-stage · ${LIMB_NAMES[c.limb]}`;
   const saved = !design.id ? 'not saved yet' : ui.saving ? 'saving…' : 'saved';
@@ -707,6 +708,7 @@ async function start() {
   const asked = requestedDesign();
   const mode = asked.mode === 'one-stage' ? 'one-stage' : 'two-stage';
   applyState(emptyState(mode), true);
+  track(api.info()).then((i) => { fps = i.fps; refreshUi(); }, toastError);
   track(api.restPose()).then((m) => { rest = withGlb(m, () => track(api.restPoseGlb())); showCharacter(); }, toastError);
   if (asked.id && !(await design.open(asked.id))) newDesign(mode);
   if (!asked.id) rememberDesign(null, mode);
