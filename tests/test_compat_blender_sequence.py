@@ -1,6 +1,6 @@
 """A 30-second sequence export loads in Blender (Debian's 3.4) with the same joint positions (issue 10).
 
-A 36 m route drawn as one long stroke is queried as a sequence of clip
+A 48 m route drawn as one long stroke is queried as a sequence of clip
 segments on the default database; the best sequence, at least 30 s long,
 is written by ``dualmotion compose --design`` as a BVH and as a ``.glb``.
 Blender imports each with the importers and settings of
@@ -29,12 +29,12 @@ from dualmotion.sketch import Orbit
 
 pytestmark = pytest.mark.compat
 
-METRES = 36.0  # of route: the default database's walks cover it in a little over 30 s
+METRES = 48.0  # of route: the default database's clips cover it in some 37 s (its short runs are quick)
 SECONDS = 30.0
 
 
 def long_route() -> np.ndarray:
-    """36 m weaving gently left and right (1.5 m either side, a sway every 12 m): points on the ground ``(n, 3)``."""
+    """48 m weaving gently left and right (1.5 m either side, a sway every 12 m): points on the ground ``(n, 3)``."""
     z = np.linspace(0.0, METRES, 200)
     return np.c_[1.5 * np.sin(2 * np.pi * z / 12), np.zeros_like(z), z]
 

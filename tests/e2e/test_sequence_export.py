@@ -1,8 +1,8 @@
-"""A half-minute sequence export, from the running server, loads in three.js with the same joint positions (issue 10).
+"""A 30-second sequence export, from the running server, loads in three.js with the same joint positions (issue 10).
 
 The long stroke of ``test_compat_blender_sequence`` goes to ``POST
-/api/query/sequence``; the best sequence (some 27 s, as many frames as its
-segments) comes back as BVH text from ``POST /api/export/sequence``; three's BVHLoader parses
+/api/query/sequence``; the best sequence (at least 30 s, as many frames as
+its segments) comes back as BVH text from ``POST /api/export/sequence``; three's BVHLoader parses
 it in the page and its bones' world positions on frames spread over the
 whole motion must be ours (``parse_bvh`` and forward kinematics) to 1e-4 m.
 """
@@ -10,7 +10,7 @@ whole motion must be ours (``parse_bvh`` and forward kinematics) to 1e-4 m.
 from __future__ import annotations
 
 import numpy as np
-from test_compat_blender_sequence import long_camera, long_stroke, spread_frames
+from test_compat_blender_sequence import SECONDS, long_camera, long_stroke, spread_frames
 
 from driver import DESKTOP, THREE_POSES, open_app
 from dualmotion.io import parse_bvh
@@ -21,10 +21,10 @@ def test_three_bvhloader_reads_a_thirty_second_sequence_export_with_the_same_joi
                                                "k": 1}).json()["sequences"]
     text = server.post("api/export/sequence", {"segments": found[0]["segments"], "limbs": {}}).text
     ours = parse_bvh(text)
-    # The export is its segments' frames, joined (a path says nothing of time: the short clips' quicker
-    # motions can cover the 36 m in under 30 s).
+    # The export is its segments' frames, joined, and lasts half a minute at least.
     segments = found[0]["segments"]
     assert len(segments) >= 2 and ours.n_frames == sum(s["stop"] - s["start"] for s in segments), ours.n_frames
+    assert ours.n_frames >= SECONDS * ours.fps, (ours.n_frames, ours.fps)
     frames = list(spread_frames(ours.n_frames))
     page = open_app(browser, server.url, DESKTOP)
     try:
