@@ -23,7 +23,7 @@ from benchmarks.bench_retrieval import hand_noise
 from dualmotion.compose import Design, compose
 from dualmotion.database import LIMBS, Database
 from dualmotion.motion.body_paths import body_paths
-from dualmotion.retrieval import query_local
+from dualmotion.retrieval import query_global, query_local
 from dualmotion.retrieval.grafted import grafted_candidates
 from dualmotion.sketch import local_camera
 
@@ -59,6 +59,11 @@ def run(out_dir: Path) -> None:
     print(f"{'limb':<11} {'setup ms':>9} {'first p50':>10} {'first max':>10} {'later p50':>10} {'later p95':>10} "
           f"{'body-free':>10} {'ratio':>6} {'partial/s':>10}")
     whole = np.flatnonzero(db.window_frames == db.window_length)
+    # The search kernels load from their cache on first call (tens of ms, once per process): a global
+    # query (the same kernels, and none of a limb's arrays) before anything is timed.
+    points, camera = strokes(db, Design(db.window_ids[0]), LIMBS[0], np.random.default_rng(0), 1)[0]
+    query_global(db, points, camera)
+    query_global(db, points[: len(points) // 2], camera, partial=True)
     for limb in LIMBS:
         setup = timed(lambda: grafted_candidates(db, Design(db.window_ids[0]), limb))  # per database, once
         first, later, free, partial = [], [], [], []
