@@ -44,6 +44,7 @@ class Windows:
         self.window_length = db.window_length
         self.window_clip = np.tile(db.window_clip[windows], copies)
         self.window_start = np.tile(db.window_start[windows], copies)
+        self.window_frames = np.tile(db.window_frames[windows], copies)
         self.window_ids = [f"{db.window_ids[w]}#{c}" for c in range(copies) for w in windows]
         self.n_windows = len(self.window_ids)
         paths = db.global_trajectories()[windows].astype(float)

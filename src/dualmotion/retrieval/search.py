@@ -9,8 +9,8 @@ window. The search
 3. bounds the windows of every leaf whose bound does not exceed the limit
    (the k-th best distance found so far, or less);
 4. evaluates the windows whose bound does not exceed the limit, by
-   increasing bound: the first one at a time, the rest in rounds spread
-   over the cores.
+   increasing bound (in leaf order when they are very many): the first
+   one at a time, the rest in rounds spread over the cores.
 
 Before a candidate's curve is made, its projected points bound it once more
 (:func:`~dualmotion.retrieval.bounds.path_bound`). A round couples each
@@ -36,12 +36,14 @@ from dualmotion.retrieval.index import LEAF
 
 # The first round (windows with the smallest bounds: they bring the limit
 # down most) takes one window in FIRST_SHARE, at least k, at most FIRST_ROUND.
-# The remaining windows within the limit go by increasing bound: the first
-# SERIAL one at a time, each with the limit the ones before leave (a parallel
-# round costs more to start than a few windows take), the rest in rounds
-# growing to ROUND, enough to keep both cores busy.
+# Up to SORTED remaining windows within the limit go by increasing bound: the
+# first SERIAL one at a time, each with the limit the ones before leave (a
+# parallel round costs more to start than a few windows take); more go in
+# leaf order (sorting them would cost more than the order saves). Rounds
+# grow to ROUND, enough to keep both cores busy.
 FIRST_SHARE = 16
 FIRST_ROUND = 64
+SORTED = 4096
 SERIAL = 128
 ROUND = 256
 
@@ -92,17 +94,19 @@ def _first_round(features, leaf_bound, leaf_start, how, found):
 
 @njit(cache=True)
 def _other_rounds(rows, bound, done, how, found):
-    """Evaluate ``rows`` but those ``done`` (sorted) by increasing bound, each skipped once its bound
-    exceeds the limit by its turn: the first ``SERIAL`` one at a time, the rest in rounds growing
-    to ``ROUND``; how many were built."""
+    """Evaluate ``rows`` but those ``done`` (sorted), each skipped if its bound exceeds the limit by its
+    turn: up to ``SORTED`` by increasing bound, the first ``SERIAL`` of them one at a time, more in
+    leaf order; the rest in rounds growing to ``ROUND``; how many were built."""
     _, upper, best, _ = found
     k = len(best)
-    # The limit only falls: windows above it now never matter, and sorting the rest alone is cheap.
+    # The limit only falls: windows above it now never matter, and sorting the rest alone is cheap
+    # unless they are very many.
     limit = min(upper[k - 1], best[k - 1])
     within = np.flatnonzero((bound <= limit) & (bound < np.inf))
-    order = within[np.argsort(bound[within])]
+    ordered = len(within) <= SORTED
+    order = within[np.argsort(bound[within])] if ordered else within
     built, position = 0, 0
-    while position < len(order) and built < SERIAL:
+    while ordered and position < len(order) and built < SERIAL:
         at = order[position]
         if bound[at] > min(upper[k - 1], best[k - 1]):
             return built
@@ -110,7 +114,7 @@ def _other_rounds(rows, bound, done, how, found):
             _one(rows[at], bound[at], how, found)
             built += 1
         position += 1
-    size = ROUND // 4
+    size = ROUND // 4 if ordered else ROUND
     batch = np.empty(ROUND, dtype=np.int64)
     batch_bound = np.empty(ROUND)
     while position < len(order):
@@ -118,13 +122,13 @@ def _other_rounds(rows, bound, done, how, found):
         count = 0
         while position < len(order) and count < size:
             at = order[position]
+            position += 1
             if bound[at] > limit:
-                position = len(order)
-                break
-            if not _contains(done, rows[at]):
+                if ordered:  # every window after it is above the limit too
+                    position = len(order)
+            elif not _contains(done, rows[at]):
                 batch[count], batch_bound[count] = rows[at], bound[at]
                 count += 1
-            position += 1
         _round(batch[:count], batch_bound[:count], how, found)
         built += count
         size = min(2 * size, ROUND)
