@@ -85,7 +85,7 @@ def extend(db, motion: Motion | None, piece: tuple[int, int, int], placement: Ma
     >>> segment, motion = extend(db, motion, (7, 10, 90), {"translation": [0, 0, 0], "yaw": 0.4})    # doctest: +SKIP
     """
     c, start, stop = piece
-    profile = _profile(db, c) if motion is None else _profile_of(db, motion)
+    profile = _profile(db, c) if motion is None else motion_profile(db, motion)
     following = _segment(db, c, start, stop, profile)
     if motion is not None:
         placement = align(motion, following, profile, yaw=float(placement["yaw"]))
@@ -102,7 +102,7 @@ def compose_sequence(db, segments: Sequence[Segment]) -> Motion:
     """
     if not segments:
         raise CompositionError("a sequence needs at least one segment")
-    clips = [_clip_index(db, s) for s in segments]
+    clips = [segment_clip(db, s) for s in segments]
     profile = _profile(db, clips[0])
     motion = None
     for c, segment in zip(clips, segments):
@@ -142,12 +142,14 @@ def _profile(db, c: int) -> SkeletonProfile:
     return db.profiles[db.clips[c].skeleton]
 
 
-def _profile_of(db, motion: Motion) -> SkeletonProfile:
+def motion_profile(db, motion: Motion) -> SkeletonProfile:
+    """The profile of the database skeleton ``motion`` moves (a sequence's, composed from the database)."""
     return next(p for p in db.profiles if p.skeleton is motion.skeleton)
 
 
-def _clip_index(db, segment: Segment) -> int:
-    index = {clip.id: c for c, clip in enumerate(db.clips)}
-    if segment.clip not in index:
-        raise CompositionError(f"segment of unknown clip {segment.clip!r}: the database has no such clip")
-    return index[segment.clip]
+def segment_clip(db, segment) -> int:
+    """The index of ``segment``'s clip (anything with a ``clip`` id), or CompositionError naming it."""
+    try:
+        return db.clip_index(segment.clip)
+    except DatabaseError:
+        raise CompositionError(f"segment of unknown clip {segment.clip!r}: the database has no such clip") from None

@@ -24,7 +24,7 @@ from pathlib import Path
 from dualmotion.compose.design import FEET, require_limb
 from dualmotion.compose.floor_contact import floor_lift, lifted, lowest_foot
 from dualmotion.compose.pieces import Piece, check_pieces, graft_pieces, read_pieces
-from dualmotion.compose.sequence import Segment, compose_sequence, read_design
+from dualmotion.compose.sequence import Segment, compose_sequence, read_design, segment_clip
 from dualmotion.errors import CompositionError
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.profile import SkeletonProfile
@@ -102,7 +102,4 @@ def graft_limbs(db, body: Motion, profile: SkeletonProfile, limbs: Mapping[str, 
 
 def sequence_profile(db, design: SequenceDesign) -> SkeletonProfile:
     """The skeleton profile every segment of ``design`` moves: its first clip's."""
-    clip = next((c for c in db.clips if c.id == design.segments[0].clip), None)
-    if clip is None:
-        raise CompositionError(f"segment of unknown clip {design.segments[0].clip!r}: the database has no such clip")
-    return db.profiles[clip.skeleton]
+    return db.profiles[db.clips[segment_clip(db, design.segments[0])].skeleton]

@@ -90,6 +90,15 @@ class Database:
                                 "rebuild it with 'python -m dualmotion.database.default'")
         return cls.open(DEFAULT_PATH)
 
+    def clip_index(self, clip_id: str) -> int:
+        """Index of the clip called ``clip_id`` in ``clips``.
+
+        >>> db.clips[db.clip_index("02_01")].frames  # doctest: +SKIP
+        """
+        if clip_id not in self._clip_of:
+            raise DatabaseError(f"unknown clip {clip_id!r}: the database has no such clip")
+        return self._clip_of[clip_id]
+
     def window_index(self, window_id: str) -> int:
         """Index of the window called ``clip_id@start_frame``.
 

@@ -49,7 +49,7 @@ import numpy as np
 
 from dualmotion.compose.design import require_limb
 from dualmotion.compose.pieces import Piece, check_pieces, graft_pieces
-from dualmotion.compose.sequence import compose_sequence
+from dualmotion.compose.sequence import compose_sequence, segment_clip
 from dualmotion.compose.sequence_design import SequenceDesign, graft_limbs, sequence_profile
 from dualmotion.database import LIMBS
 from dualmotion.errors import StrokeError
@@ -211,8 +211,7 @@ def _body(db, design: SequenceDesign, limb: str) -> _Body:
         profile = sequence_profile(db, design)
         others = {other: pieces for other, pieces in design.limbs.items() if other != limb}
         motion = graft_limbs(db, compose_sequence(db, design.segments), profile, others)
-        c = next(i for i, clip in enumerate(db.clips) if clip.id == design.segments[0].clip)
-        own = np.flatnonzero(db.window_clip == c)
+        own = np.flatnonzero(db.window_clip == segment_clip(db, design.segments[0]))
         window = int(own[0]) if len(own) else next(w for w in range(db.n_windows)
                                                    if db.profile_of(w).skeleton is profile.skeleton)
         return _Body(motion, profile, window)

@@ -238,9 +238,15 @@ def _sequence_matches(db, options: list[list[_Option]], ranked, bound: float, ca
             segment, motion = made[key]
             segments.append(segment)
         profile = db.profiles[db.clips[int(db.window_clip[options[0][choice[0]].window])].skeleton]
-        pixels, in_front = camera.project(centre_of_mass(motion.global_positions(), profile) * [1.0, 0.0, 1.0])
-        out.append(SequenceMatch(segments, float(cost), np.clip(pixels[in_front], -FAR_PIXELS, FAR_PIXELS), bound))
+        out.append(SequenceMatch(segments, float(cost), shadow(motion, profile, camera), bound))
     return out
+
+
+def shadow(motion, profile, camera: Camera) -> np.ndarray:
+    """A sequence's shadow: its motion's centre of mass on the ground in ``camera``'s canvas pixels
+    (points behind the eye left out)."""
+    pixels, in_front = camera.project(centre_of_mass(motion.global_positions(), profile) * [1.0, 0.0, 1.0])
+    return np.clip(pixels[in_front], -FAR_PIXELS, FAR_PIXELS)
 
 
 def _whole_window(db, match) -> SequenceMatch:

@@ -28,14 +28,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from dualmotion.compose.sequence import Segment, compose_sequence, extend
+from dualmotion.compose.sequence import Segment, compose_sequence, extend, motion_profile, segment_clip
 from dualmotion.errors import CompositionError, DatabaseError
 from dualmotion.motion.mass import centre_of_mass
 from dualmotion.motion.motion import Motion
 from dualmotion.retrieval import kept
-from dualmotion.retrieval.queries import FAR_PIXELS, _check_k
+from dualmotion.retrieval.queries import _check_k
 from dualmotion.retrieval.sequence import (CANDIDATES, SequenceMatch, _Option, _part_options, query_sequence,
-                                           transition_costs)
+                                           shadow, transition_costs)
 from dualmotion.sketch.camera import Camera
 from dualmotion.sketch.stroke import N_SAMPLES, resample
 
@@ -54,7 +54,7 @@ def segment_alternatives(db, segments: list[Segment], index: int, camera: Camera
         raise CompositionError(f"segment {index} does not exist: the sequence has {len(segments)} segments")
     motion = _motion(db, segments)
     starts = np.cumsum([0] + [s.stop - s.start for s in segments])
-    profile = _profile(db, motion)
+    profile = motion_profile(db, motion)
     # The frame after the segment too, where it hands over (the last segment has none).
     com = centre_of_mass(motion.global_positions()[starts[index]:starts[index + 1] + 1], profile)
     part = resample(com[:, [0, 2]], N_SAMPLES)
@@ -77,9 +77,9 @@ def segment_alternatives(db, segments: list[Segment], index: int, camera: Camera
                                                 "yaw": option.yaw})
         later = []
         for s in segments[index + 1:]:
-            segment, moved = extend(db, moved, (_clip(db, s), s.start, s.stop), s.placement)
+            segment, moved = extend(db, moved, (segment_clip(db, s), s.start, s.stop), s.placement)
             later.append(segment)
-        out.append(SequenceMatch([*segments[:index], new, *later], float(costs[o]), _shadow(moved, profile, camera),
+        out.append(SequenceMatch([*segments[:index], new, *later], float(costs[o]), shadow(moved, profile, camera),
                                  float(bound)))
     return out
 
@@ -94,14 +94,14 @@ def extend_sequence(db, segments: list[Segment], points_px: np.ndarray, camera: 
     """
     found = query_sequence(db, points_px, camera, k=k, partial=partial)
     motion = _motion(db, segments)
-    profile = _profile(db, motion)
+    profile = motion_profile(db, motion)
     out = []
     for match in found:
         longer, moved = list(segments), motion
         for s in match.segments:
-            segment, moved = extend(db, moved, (_clip(db, s), s.start, s.stop), s.placement)
+            segment, moved = extend(db, moved, (segment_clip(db, s), s.start, s.stop), s.placement)
             longer.append(segment)
-        out.append(SequenceMatch(longer, match.distance, _shadow(moved, profile, camera), match.bound))
+        out.append(SequenceMatch(longer, match.distance, shadow(moved, profile, camera), match.bound))
     return out
 
 
@@ -109,14 +109,6 @@ def _motion(db, segments: list[Segment]) -> Motion:
     """The sequence's motion, kept a while: the partial queries of a stroke ask for the same one."""
     key = tuple((s.clip, s.start, s.stop, tuple(s.placement["translation"]), s.placement["yaw"]) for s in segments)
     return kept.recent(db, "sequence being edited", key, lambda: compose_sequence(db, segments), KEPT_PREFIXES)
-
-
-def _profile(db, motion: Motion):
-    return next(p for p in db.profiles if p.skeleton is motion.skeleton)
-
-
-def _clip(db, segment: Segment) -> int:
-    return next(c for c, clip in enumerate(db.clips) if clip.id == segment.clip)
 
 
 def _window(db, segment: Segment) -> int | None:
@@ -135,9 +127,3 @@ def _as_option(db, segment: Segment) -> _Option | None:
     translation = segment.placement["translation"]
     return _Option(w, segment.stop - segment.start, 0.0, (float(translation[0]), float(translation[2])),
                    float(segment.placement["yaw"]))
-
-
-def _shadow(motion: Motion, profile, camera: Camera) -> np.ndarray:
-    """The motion's centre of mass on the ground in the camera's canvas pixels (behind the eye left out)."""
-    pixels, in_front = camera.project(centre_of_mass(motion.global_positions(), profile) * [1.0, 0.0, 1.0])
-    return np.clip(pixels[in_front], -FAR_PIXELS, FAR_PIXELS)

@@ -15,6 +15,7 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Depends, HTTPException, Path, Request, UploadFile
 from fastapi.responses import Response
 
+from dualmotion.compose.sequence_design import sequence_profile
 from dualmotion.database import Database
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.profile import SkeletonProfile
@@ -107,7 +108,7 @@ def _composed(store: DesignStore, db: Database, design_id: int) -> tuple[dict[st
     state = models.DesignState.model_validate(design["state"])
     if state.sequence is not None:
         sequence = state.sequence.design()
-        return design, sequence_routes.composed(db, sequence), sequence_routes.profile_of(db, sequence)
+        return design, sequence_routes.composed(db, sequence), sequence_profile(db, sequence)
     choice = state.choice()
     if choice is None:
         raise HTTPException(404, f"design {design_id} has no motion yet: draw where the character should go")

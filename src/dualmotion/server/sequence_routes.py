@@ -12,9 +12,8 @@ import numpy as np
 from fastapi import APIRouter, HTTPException
 from fastapi.responses import Response
 
-from dualmotion.compose.sequence_design import SequenceDesign, compose_design, read_sequence_design
+from dualmotion.compose.sequence_design import SequenceDesign, compose_design, read_sequence_design, sequence_profile
 from dualmotion.database import Database
-from dualmotion.motion.profile import SkeletonProfile
 from dualmotion.server import models
 from dualmotion.server.display import display_response
 from dualmotion.server.engine_routes import BVH_RESPONSE, GLB_RESPONSE, Db, _camera, bvh_download, glb_download
@@ -70,17 +69,11 @@ def sequence_design(design: models.SequenceDesign) -> SequenceDesign:
     return read_sequence_design(design.model_dump(exclude_none=True), "design")
 
 
-def profile_of(db: Database, design: models.SequenceDesign) -> SkeletonProfile:
-    """The skeleton profile a sequence design moves: its first segment's."""
-    clip = next(c for c in db.clips if c.id == design.segments[0].clip)
-    return db.profiles[clip.skeleton]
-
-
 @router.post("/compose/sequence", response_model=models.DisplayMotion)
 def compose(design: models.SequenceDesign, db: Db) -> Response:
     """A sequence design ready to draw."""
     motion = composed(db, design)
-    return display_response(motion, profile_of(db, design))
+    return display_response(motion, sequence_profile(db, design))
 
 
 @router.post("/export/sequence", response_class=Response, responses=BVH_RESPONSE)
@@ -93,4 +86,4 @@ def export(design: models.SequenceDesign, db: Db) -> Response:
 def export_glb(design: models.SequenceDesign, db: Db) -> Response:
     """A sequence design as binary glTF: skeleton, mannequin mesh and animation."""
     motion = composed(db, design)
-    return glb_download(motion, profile_of(db, design), f"dualmotion-sequence-{design.segments[0].clip}")
+    return glb_download(motion, sequence_profile(db, design), f"dualmotion-sequence-{design.segments[0].clip}")
