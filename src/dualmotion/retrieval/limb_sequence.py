@@ -18,7 +18,7 @@ Fréchet distances plus, at each junction, a transition cost in the same
 pixels: how far the next piece's limb starts from where the one before
 would be a frame later, and how much its velocity differs
 (``VELOCITY_TIME`` seconds of it), on the canvas. The ``k`` cheapest are
-found by a k-best Viterbi over the parts, so they are exactly the ``k``
+found by a k-best Viterbi over the parts (:mod:`~dualmotion.retrieval.viterbi`), so they are exactly the ``k``
 cheapest of every choice of one candidate per part (brute force over those
 gives the same). No sequence using a window outside a part's candidates
 costs less than ``bound``: that part's ``candidates``-th distance plus the
@@ -58,6 +58,7 @@ from dualmotion.retrieval.grafted import on_body
 from dualmotion.retrieval.kept import recent
 from dualmotion.retrieval.queries import FAR_PIXELS, _check_k, _search, projection_query
 from dualmotion.retrieval.sequence import _parts
+from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.sketch.camera import Camera
 from dualmotion.sketch.stroke import clean_stroke
 
@@ -130,9 +131,9 @@ def query_limb_sequence(db, limb: str, points_px: np.ndarray, camera: Camera, de
         on_body(db, body.window, body.motion.window(a, b), body.motion.window(a, b), limb).candidates
         for a, b in stretches], DESIGNS_KEPT)
     options = part_options(parts, camera, _parts(stroke, n), candidates)
-    ranked = k_best([o[1] for o in options],
-                    [_transitions(camera, a[2], b[2], db.fps) for a, b in zip(options, options[1:])], k)
-    bound = _bound(options)
+    distances = [o[1] for o in options]
+    ranked = k_best(distances, [_transitions(camera, a[2], b[2], db.fps) for a, b in zip(options, options[1:])], k)
+    bound = outside_bound(distances, [o[3] for o in options])
     return [_match(db, body, design, limb, (first, stop), stretches, [options[p][0][c] for p, c in enumerate(choice)],
                    cost, bound, camera) for cost, choice in ranked]
 
@@ -146,33 +147,6 @@ def part_options(parts, camera: Camera, strokes, candidates: int):
         found, distances = _search(paths, True, query, stroke, candidates, False)
         options.append((found, distances, paths.points[paths.row_of[found]].astype(float), len(found) == candidates))
     return options
-
-
-def k_best(distances: list[np.ndarray], transitions: list[np.ndarray], k: int) -> list[tuple[float, list[int]]]:
-    """The ``k`` cheapest choices of one option per part, ``(cost, option per part)``, cheapest first,
-    ties to the earlier choice: ``distances[p] (C_p,)`` each option's own cost, ``transitions[p]
-    (C_p, C_{p+1})`` the cost of following option ``a`` of part ``p`` with ``b`` of part ``p + 1``.
-
-    >>> k_best([np.array([1.0, 2.0]), np.array([0.0, 5.0])], [np.array([[3.0, 0.0], [0.0, 0.0]])], 2)
-    [(2.0, [1, 0]), (4.0, [0, 0])]
-    """
-    # best[c]: up to k (cost, choices) ending with option c of the part reached so far.
-    best = [[(float(d), [c])] for c, d in enumerate(distances[0])]
-    for here, joints in zip(distances[1:], transitions):
-        step = []
-        for c, d in enumerate(here):
-            ways = sorted(((cost + float(joints[p, c]) + float(d), choice + [c]) for p, paths in enumerate(best)
-                           for cost, choice in paths), key=lambda item: (item[0], item[1]))
-            step.append(ways[:k])
-        best = step
-    return sorted((item for paths in best for item in paths), key=lambda item: (item[0], item[1]))[:k]
-
-
-def _bound(options) -> float:
-    """No choice using a window outside some part's candidates costs less (module docstring)."""
-    firsts = [distances[0] if len(distances) else np.inf for _, distances, _, _ in options]
-    return float(min((distances[-1] + sum(firsts) - firsts[i]) if full else np.inf
-                     for i, (_, distances, _, full) in enumerate(options)))
 
 
 def _transitions(camera: Camera, before: np.ndarray, after: np.ndarray, fps: float) -> np.ndarray:

@@ -19,7 +19,7 @@ the segments are joined (:func:`~dualmotion.compose.transition.join`).
 
 The ``k`` best sequences are exact among those whose segments are each
 among the ``candidates`` best windows of their part (k-best Viterbi over
-the parts). Any other sequence uses a window ranked below ``candidates`` in
+the parts, :mod:`~dualmotion.retrieval.viterbi`). Any other sequence uses a window ranked below ``candidates`` in
 some part, so it costs at least ``bound``: that part's ``candidates``-th
 distance plus the best distance of every other part (transitions cost
 nothing at least). Each match carries that bound; one whose cost does not
@@ -51,6 +51,7 @@ from dualmotion.retrieval.candidates import candidate_curve, ground_yaw, path_le
 from dualmotion.retrieval.frechet import best_prefix
 from dualmotion.retrieval.index import ground_candidates
 from dualmotion.retrieval.queries import FAR_PIXELS, _check_k, _search, ground_query, placeable, query_global
+from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.sketch.camera import Camera
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
 
@@ -107,7 +108,7 @@ def query_sequence(db, points_px: np.ndarray, camera: Camera, k: int = 5, partia
     if n == 1:
         return [_whole_window(db, m) for m in query_global(db, points_px, camera, "ground", k, partial)]
     options = [_part_options(db, part, candidates) for part in _parts(path, n)]
-    ranked, bound = _k_best(db, options, k)
+    ranked, bound = _k_best(db, options, k, candidates)
     return _sequence_matches(db, options, ranked, bound, camera)
 
 
@@ -192,25 +193,12 @@ def _features(db, rows: np.ndarray, side: int) -> np.ndarray:
     return np.hstack([limbs.reshape(len(rows), -1), scale * step.reshape(len(rows), -1), scale * com_step])
 
 
-def _k_best(db, options: list[list[_Option]], k: int) -> tuple[list[tuple[float, list[int]]], float]:
+def _k_best(db, options: list[list[_Option]], k: int, candidates: int) -> tuple[list[tuple[float, list[int]]], float]:
     """The ``k`` cheapest choices of one option per part (cost, option per part), and the bound below
     which they are exact (module docstring)."""
-    # best[c] holds up to k (cost, choices) ending with option c of the current part.
-    best = [[(o.distance, [c])] for c, o in enumerate(options[0])]
-    for i in range(1, len(options)):
-        joints = transition_costs(db, options[i - 1], options[i])
-        step = []
-        for c, o in enumerate(options[i]):
-            here = [(cost + joints[p, c] + o.distance, choice + [c]) for p in range(len(options[i - 1]))
-                    for cost, choice in best[p]]
-            here.sort(key=lambda item: (item[0], item[1]))
-            step.append(here[:k])
-        best = step
-    ranked = sorted((item for paths in best for item in paths), key=lambda item: (item[0], item[1]))[:k]
-    firsts = [part[0].distance for part in options]
-    bound = min((part[-1].distance + sum(firsts) - firsts[i]) if len(part) else np.inf
-                for i, part in enumerate(options))
-    return ranked, float(bound)
+    distances = [np.array([o.distance for o in part]) for part in options]
+    transitions = [transition_costs(db, a, b) for a, b in zip(options, options[1:])]
+    return k_best(distances, transitions, k), outside_bound(distances, [len(p) == candidates for p in options])
 
 
 def _row(db, w: int) -> int:
