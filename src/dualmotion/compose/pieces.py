@@ -6,7 +6,7 @@ A sequence design's ``"limbs"`` maps a limb to its pieces, in order of time::
                             {"window": "16_15@0", "at": 140, "frames": 60}]}
 
 A piece takes its window's local rotations along the limb's chain (joint for
-joint by role, as :func:`~dualmotion.compose.graft.graft` does, the bones
+joint by role, by :func:`~dualmotion.compose.graft.graft`, the bones
 keeping the body's lengths) onto design frames ``at .. at + frames - 1``:
 frame ``at + i`` gets the window's frame ``i``. ``frames`` defaults to the
 window's length, cut at the design's end; given, it must fit in both. Pieces
@@ -30,8 +30,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-import numpy as np
 
+from dualmotion.compose.graft import graft
 from dualmotion.compose.inertialization import inertialize
 from dualmotion.compose.transition import BLEND
 from dualmotion.errors import CompositionError, DatabaseError
@@ -112,11 +112,10 @@ def graft_pieces(db, motion: Motion, profile: SkeletonProfile, limb: str,
     chain, the junctions inertialized (module docstring)."""
     chain = profile.chain(limb)
     rotations, translations = motion.rotations.copy(), motion.translations.copy()
-    for start, stop, donor in _stretches(db, profile, limb, spans, motion.n_frames):
+    for start, stop, donor in _stretches(db, limb, spans, motion.n_frames):
         following = motion.window(start, stop)
         if donor is not None:
-            following.rotations[:, chain] = donor
-            following.translations[:, chain] = profile.skeleton.offsets[chain]
+            following = graft(following, donor[0], chain, donor[1])
         if start > 0:  # the stretch starts from the chain's pose so far
             previous = Motion(motion.skeleton, motion.fps, translations[:start], rotations[:start])
             blended = inertialize(previous, following, round(BLEND * motion.fps))
@@ -126,17 +125,16 @@ def graft_pieces(db, motion: Motion, profile: SkeletonProfile, limb: str,
     return Motion(motion.skeleton, motion.fps, translations, rotations, motion.name)
 
 
-def _stretches(db, profile: SkeletonProfile, limb: str, spans, frames: int):
-    """``(start, stop, donor rotations or None)`` covering frames ``0:frames`` where the chain's source
-    changes: each piece, and the body's own movement (None) between, before and after them."""
+def _stretches(db, limb: str, spans, frames: int):
+    """``(start, stop, donor)`` covering frames ``0:frames`` where the chain's source changes: each
+    piece (``donor`` its window's first frames and that window's chain), and the body's own movement
+    (``donor`` None) between, before and after them."""
     out, at = [], 0
     for w, start, n in spans:
         if start > at:
             out.append((at, start, None))
-        donor = db.window_motion(w)
-        out.append((start, start + n, donor.rotations[:n, db.profile_of(w).chain(limb)]))
+        out.append((start, start + n, (db.window_motion(w).window(0, n), db.profile_of(w).chain(limb))))
         at = start + n
     if at < frames and out:
         out.append((at, frames, None))
     return out
-
