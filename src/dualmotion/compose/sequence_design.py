@@ -16,7 +16,6 @@ Design frames are the joined segments' frames, counted from 0 (here 0 to
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -26,6 +25,7 @@ from dualmotion.compose.floor_contact import floor_lift, lifted, lowest_foot
 from dualmotion.compose.pieces import Piece, check_pieces, graft_pieces, read_pieces
 from dualmotion.compose.sequence import Segment, compose_sequence, read_design, segment_clip
 from dualmotion.errors import CompositionError
+from dualmotion.io.json_file import read_json
 from dualmotion.motion.motion import Motion
 from dualmotion.motion.profile import SkeletonProfile
 
@@ -65,13 +65,7 @@ def read_sequence_design(data, where: str) -> SequenceDesign:
 
 def load_sequence_design(path: Path) -> SequenceDesign:
     """:func:`read_sequence_design` of a JSON file, or CompositionError naming it."""
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as error:
-        raise CompositionError(f"{path}: cannot read the design ({error.strerror or error})") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise CompositionError(f"{path}: not a JSON design ({error})") from None
-    return read_sequence_design(data, str(path))
+    return read_sequence_design(read_json(path, "design", CompositionError), str(path))
 
 
 def compose_design(db, design: SequenceDesign, where: str = "design") -> Motion:

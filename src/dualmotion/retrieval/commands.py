@@ -18,6 +18,7 @@ import numpy as np
 from dualmotion.compose import Design, compose
 from dualmotion.database import LIMBS, Database, open_database
 from dualmotion.errors import CameraError, CompositionError, DatabaseError, DualMotionError, StrokeError
+from dualmotion.io.json_file import read_json
 from dualmotion.motion.body_paths import body_paths
 from dualmotion.sketch.camera import Camera
 from dualmotion.retrieval.queries import SPACES, left_out, query_global, query_local
@@ -149,14 +150,7 @@ def run_trajectory(args: argparse.Namespace) -> None:
 
 def load_stroke(path: Path) -> tuple[np.ndarray | None, Camera]:
     """``(points (M, 2) or None, camera)`` from a stroke file, or an error naming the file and the problem."""
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as error:
-        raise StrokeError(f"{path}: cannot read the stroke file ({error.strerror or error})") from None
-    except UnicodeDecodeError:
-        raise StrokeError(f"{path}: not a text file") from None
-    except json.JSONDecodeError as error:
-        raise StrokeError(f"{path}:{error.lineno}: not valid JSON ({error.msg}, column {error.colno})") from None
+    data = read_json(path, "stroke", StrokeError)
     if not isinstance(data, dict):
         raise StrokeError(f"{path}: a stroke file is a JSON object with \"points\" and \"camera\"")
     if "camera" not in data:
