@@ -8,7 +8,7 @@ they are built once per database and limb (:func:`chain_frames`); the
 offsets ``o_a`` and mass weights are the body skeleton's, so each body
 skeleton needs one weighted sum of them (:func:`chain_vectors`).
 
->>> vectors, skeletons = chain_vectors(db, db.window_index("05_01@0"), "left_hand")  # doctest: +SKIP
+>>> vectors = chain_vectors(db, db.window_index("05_01@0"), "left_hand")  # doctest: +SKIP
 >>> vectors[:, BODY]  # per frame, the hand relative to the composite's centre of mass, before the body's turn
 """
 
@@ -29,16 +29,15 @@ END, BODY, FEET_FROM = 0, 1, 2
 
 
 
-def chain_vectors(db, g: int, limb: str) -> tuple[np.ndarray, np.ndarray]:
-    """``(vectors (N, 2 + f, 3) float32, skeletons)``: per database frame, the limb's chain with the
-    bones of window ``g``'s skeleton (relative to the chain's parent joint, in its frame; zero where
-    it cannot be grafted), and the skeletons whose chains can be."""
+def chain_vectors(db, g: int, limb: str) -> np.ndarray:
+    """``(N, 2 + f, 3)`` float32: per database frame, the limb's chain with the bones of window ``g``'s
+    skeleton (relative to the chain's parent joint, in its frame; zero where it cannot be grafted)."""
     skeleton = db.clips[int(db.window_clip[g])].skeleton
     return recent(db, "chain vectors", (limb, skeleton), lambda: _vectors(db, db.profile_of(g), limb),
                   SKELETONS_KEPT)
 
 
-def _vectors(db, profile, limb: str) -> tuple[np.ndarray, np.ndarray]:
+def _vectors(db, profile, limb: str) -> np.ndarray:
     chain, roles = profile.chain(limb), profile.chain_roles(limb)
     rows, frames = chain_frames(db, limb, roles)
     # Joint k is the sum of the offsets on its way from the chain's start, each turned by its
@@ -50,8 +49,7 @@ def _vectors(db, profile, limb: str) -> tuple[np.ndarray, np.ndarray]:
     share = np.vstack([end, end - mass @ on_way, on_way[feet]])
     vectors = np.zeros((len(db.com), len(share), 3), np.float32)
     vectors[rows] = _turned_sums(frames, share[:, :, None] * profile.skeleton.offsets[chain][None])
-    skeletons = np.array([s for s, other in enumerate(db.profiles) if other.chain_roles(limb) == roles])
-    return vectors, skeletons
+    return vectors
 
 
 def _way(profile, chain: list[int], k: int) -> set[int]:

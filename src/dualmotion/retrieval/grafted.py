@@ -51,6 +51,8 @@ from dualmotion.retrieval.kept import recent
 # Designs (per database, limb and frame) whose candidates are kept: undo, redo and
 # switching limbs go back to recent ones.
 DESIGNS_KEPT = 8
+# Skeletons' graftable windows (per database, limb, length and frame) kept.
+GRAFTABLE_KEPT = 16
 FRAMES = ("body", "world")
 
 
@@ -112,12 +114,7 @@ def on_body(db, g: int, body, motion, limb: str, frame: str = "body", legs_graft
     positions, world = forward_kinematics(profile.skeleton.parents, motion.translations, motion.rotations)
     P = positions[:, parent]
     R = Rotation.from_quat(world[:, parent]).as_matrix()
-    vectors, skeletons = chain_vectors(db, g, limb)
-    clip_skeleton = np.array([clip.skeleton for clip in db.clips])
-    # A limb covers the body's frames: a window shorter than the body (a short clip's) cannot.
-    windows = np.flatnonzero(np.isin(clip_skeleton[db.window_clip], skeletons) & (db.window_frames >= len(P)))
-    first = np.array([clip.frame_offset for clip in db.clips], np.int64)[db.window_clip[windows]] \
-        + db.window_start[windows]
+    vectors = chain_vectors(db, g, limb)
     L = len(P)
     lift, feet, rest_low, body_low = np.zeros(L), 0, np.zeros(L), np.zeros(L)
     if frame == "body":
@@ -135,11 +132,38 @@ def on_body(db, g: int, body, motion, limb: str, frame: str = "body", legs_graft
             rest_low, body_low = positions[:, others, 1].min(axis=1), lowest_foot(body, profile)
         elif legs_grafted:
             lift = floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile))
-    # Leaves of paths that start and end alike, as in every index (the ends' keys leave the lift out).
-    ends = [A[t] + vectors[first + t, which].astype(float) @ B[t].T for t in (0, L - 1)]
-    order = kd_order(np.hstack(ends))
-    points, features = _paths(first[order], A, B, vectors, which, lift, feet, P, R, rest_low, body_low)
-    return Grafted(in_leaves(points, features, windows[order], db.n_windows), _left_out(db, windows, limb, g, L))
+    windows, first, left_out = graftable(db, g, limb, L, which)
+    points, features = _paths(first, A, B, vectors, which, lift, feet, P, R, rest_low, body_low)
+    return Grafted(in_leaves(points, features, windows, db.n_windows), left_out)
+
+
+def graftable(db, g: int, limb: str, frames: int, which: int) -> tuple[np.ndarray, np.ndarray, LeftOut]:
+    """The windows whose ``limb`` can be grafted onto ``frames`` frames of window ``g``'s skeleton, in
+    leaf order, with each one's first database frame, and those left out. They are the same for
+    every skeleton whose chain has the same roles, so they are kept per roles.
+
+    Leaves hold paths that start and end alike, as in every index. At each frame a grafted end is
+    chain vector ``which`` (:mod:`~dualmotion.retrieval.chain_vectors`) turned and moved rigidly by
+    the body, the same for every window, so the vectors' own first and last values make leaves as
+    compact as the paths' would; those of the first skeleton with these roles serve every body.
+    """
+    roles = db.profile_of(g).chain_roles(limb)
+    windows, first, out = recent(db, "graftable", (limb, roles, frames, which),
+                                 lambda: _graftable(db, limb, roles, frames, which), GRAFTABLE_KEPT)
+    return windows, first, _left_out(db, out, limb, g, frames)
+
+
+def _graftable(db, limb: str, roles: tuple, frames: int, which: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    clip_skeleton = np.array([clip.skeleton for clip in db.clips])[db.window_clip]
+    skeletons = [s for s, profile in enumerate(db.profiles) if profile.chain_roles(limb) == roles]
+    # A limb covers the body's frames: a window shorter than the body (a short clip's) cannot.
+    fits = np.isin(clip_skeleton, skeletons) & (db.window_frames >= frames)
+    windows = np.flatnonzero(fits)
+    first = np.array([clip.frame_offset for clip in db.clips], np.int64)[db.window_clip[windows]] \
+        + db.window_start[windows]
+    vectors = chain_vectors(db, int(np.argmax(clip_skeleton == skeletons[0])), limb)
+    order = kd_order(np.hstack([vectors[first, which], vectors[first + frames - 1, which]]).astype(float))
+    return windows[order], first[order], np.flatnonzero(~fits)
 
 
 @njit(parallel=True, cache=True)
@@ -152,52 +176,54 @@ def _paths(first, A, B, vectors, which, lift, feet, P, R, rest_low, body_low):
     points = np.empty((n, length, 3), np.float32)
     features = np.empty((n, 18))
     for i in prange(n):
+        x0 = y0 = z0 = np.inf
+        x1 = y1 = z1 = -np.inf
         for t in range(length):
             r = first[i] + t
             up = lift[t]
             if feet:
-                low = rest_low[t]
+                low_foot = rest_low[t]
                 for k in range(FEET_FROM, FEET_FROM + feet):
-                    low = min(low, P[t, 1] + R[t, 1, 0] * vectors[r, k, 0] + R[t, 1, 1] * vectors[r, k, 1]
-                              + R[t, 1, 2] * vectors[r, k, 2])
-                up = floor_lift(low, body_low[t])
-            for d in range(3):
-                points[i, t, d] = (A[t, d] + B[t, d, 0] * vectors[r, which, 0] + B[t, d, 1] * vectors[r, which, 1]
-                                   + B[t, d, 2] * vectors[r, which, 2] + (up if d == 1 else 0.0))
+                    low_foot = min(low_foot, P[t, 1] + R[t, 1, 0] * vectors[r, k, 0] + R[t, 1, 1] * vectors[r, k, 1]
+                                   + R[t, 1, 2] * vectors[r, k, 2])
+                up = floor_lift(low_foot, body_low[t])
+            vx, vy, vz = vectors[r, which, 0], vectors[r, which, 1], vectors[r, which, 2]
+            # Stored as float32; the features read the stored points, as the search's bounds do.
+            x = np.float32(A[t, 0] + B[t, 0, 0] * vx + B[t, 0, 1] * vy + B[t, 0, 2] * vz)
+            y = np.float32(A[t, 1] + B[t, 1, 0] * vx + B[t, 1, 1] * vy + B[t, 1, 2] * vz + up)
+            z = np.float32(A[t, 2] + B[t, 2, 0] * vx + B[t, 2, 1] * vy + B[t, 2, 2] * vz)
+            points[i, t, 0], points[i, t, 1], points[i, t, 2] = x, y, z
+            x0, y0, z0 = min(x0, np.float64(x)), min(y0, np.float64(y)), min(z0, np.float64(z))
+            x1, y1, z1 = max(x1, np.float64(x)), max(y1, np.float64(y)), max(z1, np.float64(z))
         for d in range(3):
-            x0, x1 = np.float64(points[i, 0, d]), np.float64(points[i, length - 1, d])
-            features[i, 2 * d] = features[i, 2 * d + 1] = x0
-            features[i, 6 + 2 * d] = features[i, 7 + 2 * d] = x1
-            low, high = np.inf, -np.inf
-            for t in range(length):
-                low, high = min(low, np.float64(points[i, t, d])), max(high, np.float64(points[i, t, d]))
-            features[i, 12 + 2 * d], features[i, 13 + 2 * d] = low, high
+            features[i, 2 * d] = features[i, 2 * d + 1] = points[i, 0, d]
+            features[i, 6 + 2 * d] = features[i, 7 + 2 * d] = points[i, length - 1, d]
+        features[i, 12], features[i, 13], features[i, 14] = x0, x1, y0
+        features[i, 15], features[i, 16], features[i, 17] = y1, z0, z1
     return points, features
 
 
-def _left_out(db, windows: np.ndarray, limb: str, g: int, frames: int) -> LeftOut:
-    """Why the windows not in ``windows`` are left out of a query on window ``g``'s skeleton, ``frames`` long."""
-    missing = db.n_windows - len(windows)
-    if not missing:
+def _left_out(db, out: np.ndarray, limb: str, g: int, frames: int) -> LeftOut:
+    """Why windows ``out`` are left out of a query on window ``g``'s skeleton, ``frames`` long."""
+    if not len(out):
         return LeftOut(0, "")
 
-    def sample(names: set[str]) -> str:
-        names = sorted(names)
+    def sample(windows: np.ndarray, field: str) -> str:
+        names = sorted({getattr(db.clips[c], field) for c in np.unique(db.window_clip[windows]).tolist()})
         return ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
 
-    out = np.setdiff1d(np.arange(db.n_windows), windows)
-    short = out[db.window_frames[out] < frames]
-    other = np.setdiff1d(out, short)  # long enough, so left out for their chain
+    is_short = db.window_frames[out] < frames
+    short, other = out[is_short], out[~is_short]  # the others are long enough: left out for their chain
     body = db.clips[int(db.window_clip[g])].source
     reasons = []
     if len(other):
         reasons.append(f"{len(other)} windows have a {limb} chain whose joints or roles differ from the "
                        f"body's ({body}), so they cannot be grafted onto it: clips from "
-                       + sample({db.clips[int(c)].source for c in db.window_clip[other]}))
+                       + sample(other, "source"))
     if len(short):
         reasons.append(f"{len(short)} windows are shorter than the body's {frames} frames, so their {limb} "
-                       f"cannot cover it: clips " + sample({db.clips[int(c)].id for c in db.window_clip[short]}))
-    return LeftOut(missing, "; ".join(reasons))
+                       f"cannot cover it: clips " + sample(short, "id"))
+    return LeftOut(len(out), "; ".join(reasons))
 
 
 def _placement_key(placement) -> tuple:
