@@ -16,7 +16,7 @@ from scipy.spatial.transform import Rotation
 from dualmotion.database import LIMBS
 from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
 from dualmotion.sketch import Camera, Orbit, local_camera
-from dualmotion.retrieval.bounds import SLACK, path_bound
+from dualmotion.retrieval.bounds import CHUNKS, SLACK, path_bound
 from dualmotion.retrieval.frechet import frechet, frechet_reference, frechet_squared
 from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.index import ground_candidates
@@ -243,7 +243,7 @@ def test_path_bound_never_exceeds_the_distance(partial):
         stroke = resample(start + rng.normal(0, rng.uniform(0, size / 5), start.shape) * (trial % 5 > 0), N)
         exact = frechet_squared(stroke, curve, np.inf, partial)
         # With the slack every bound is shrunk by (the search's summary): rounding never lifts it over.
-        bound = path_bound(pixels, stroke, np.inf, SLACK * (1 + np.abs(stroke).max()))
+        bound = path_bound(pixels, stroke, np.inf, SLACK * (1 + np.abs(stroke).max()), np.empty((CHUNKS, 5)))
         assert bound <= exact, (trial, bound, exact)
         tight += bound > 0.5 * exact
     assert tight > 150  # and it is not a trivial bound

@@ -86,10 +86,15 @@ def summarise(stroke, project, query):
 
 
 @njit(cache=True)
-def lower_bound(f, project, query, summary, partial, limit) -> float:
-    """Squared lower bound for features ``f`` of a window or a leaf (``inf``: no candidate); once it
-    exceeds ``limit`` (squared), the rest may be left out: nothing above it is looked at again."""
-    bound = _projected(f, query, summary, partial, limit) if project else _ground(f, query, summary, partial)
+def lower_bound(features, row, project, query, summary, partial, limit) -> float:
+    """Squared lower bound for row ``row`` of ``features`` (a window's or a leaf's; ``inf``: no
+    candidate); once it exceeds ``limit`` (squared), the rest may be left out: nothing above it is
+    looked at again. (A row is read in place: making an array of it in every thread's loop costs
+    more than the bound.)"""
+    if project:
+        bound = _projected(features, row, query, summary, partial, limit)
+    else:
+        bound = _ground(features, row, query, summary, partial)
     return _shrink(bound, summary[9])
 
 
@@ -117,7 +122,7 @@ def turned_prefix_bound(path, f, summary) -> float:
 
 
 @njit(cache=True)
-def path_bound(pixels, stroke, limit, slack) -> float:
+def path_bound(pixels, stroke, limit, slack, work) -> float:
     """Squared bound for a projected candidate from its canvas points ``pixels (P, 2)``, before its
     curve is made: cut into ``CHUNKS`` runs of frames, each in its box (neighbouring runs share a
     frame, so every segment, and every point resampled on it, lies in one box), a coupling takes
@@ -125,36 +130,34 @@ def path_bound(pixels, stroke, limit, slack) -> float:
     in a box no earlier than the previous stroke point's: the smallest over such monotone
     assignments of the largest stroke-point-to-box distance bounds the distance, full or partial.
     Stops once every assignment exceeds ``limit``; shrunk by ``slack`` (the summary's) like every bound.
+    ``work (CHUNKS, 5)`` is the caller's scratch: each box, and the best cost of a pair in it.
     """
     last = pixels.shape[0] - 1
-    boxes = np.empty((CHUNKS, 4))
     for c in range(CHUNKS):
         x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
         for t in range(c * last // CHUNKS, (c + 1) * last // CHUNKS + 1):
             x0, x1 = min(x0, pixels[t, 0]), max(x1, pixels[t, 0])
             y0, y1 = min(y0, pixels[t, 1]), max(y1, pixels[t, 1])
-        boxes[c, 0], boxes[c, 1], boxes[c, 2], boxes[c, 3] = x0, y0, x1, y1
-    # cost[c]: the best largest distance so far with the current stroke point's pair in box c.
-    cost = np.full(CHUNKS, np.inf)
-    cost[0] = _to_box(stroke[0, 0], stroke[0, 1], boxes[0, 0], boxes[0, 1], boxes[0, 2], boxes[0, 3])
-    best = cost[0]
+        work[c, 0], work[c, 1], work[c, 2], work[c, 3], work[c, 4] = x0, y0, x1, y1, np.inf
+    # work[c, 4]: the best largest distance so far with the current stroke point's pair in box c.
+    work[0, 4] = best = _to_box(stroke[0, 0], stroke[0, 1], work[0, 0], work[0, 1], work[0, 2], work[0, 3])
     for i in range(1, stroke.shape[0]):
         earlier, best = np.inf, np.inf
         for c in range(CHUNKS):
-            earlier = min(earlier, cost[c])
-            cost[c] = max(earlier, _to_box(stroke[i, 0], stroke[i, 1], boxes[c, 0], boxes[c, 1], boxes[c, 2],
-                                           boxes[c, 3]))
-            best = min(best, cost[c])
+            earlier = min(earlier, work[c, 4])
+            work[c, 4] = max(earlier, _to_box(stroke[i, 0], stroke[i, 1], work[c, 0], work[c, 1], work[c, 2],
+                                              work[c, 3]))
+            best = min(best, work[c, 4])
         if best > limit:
             break
     return _shrink(best, slack)
 
 
 @njit(cache=True)
-def _projected(f, query, summary, partial, limit):
+def _projected(features, row, query, summary, partial, limit):
     bound = 0.0
     for part in range(3):  # first point, last point, path: the cheapest first (a box is eight corners)
-        seen, x0, y0, x1, y1 = _canvas_box(query, f, 6 * part)
+        seen, x0, y0, x1, y1 = _canvas_box(query, features, row, 6 * part)
         if seen < 0:
             return np.inf
         if seen == 0 or (part == 1 and partial):
@@ -169,7 +172,8 @@ def _projected(f, query, summary, partial, limit):
 
 
 @njit(cache=True)
-def _ground(f, query, summary, partial):
+def _ground(features, row, query, summary, partial):
+    f = features[row]
     turn = query[4] != 0
     if turn and partial:
         return max(summary[8] - f[25], 0.0) ** 2
@@ -201,17 +205,16 @@ def _to_box(px, py, x0, y0, x1, y1):
 
 
 @njit(cache=True)
-def _canvas_box(query, f, at):
-    """Canvas box of the 3-D box in pairs ``at .. at + 5`` of ``f``, and whether it is seen:
-    1 wholly in front of the eye, 0 partly, -1 wholly behind."""
-    m = query[:16].reshape((4, 4))
-    width, height = query[16], query[17]
-    point = f[at] == f[at + 1] and f[at + 2] == f[at + 3] and f[at + 4] == f[at + 5]
+def _canvas_box(query, features, row, at):
+    """Canvas box of the 3-D box in pairs ``at .. at + 5`` of ``features[row]``, and whether it is
+    seen: 1 wholly in front of the eye, 0 partly, -1 wholly behind."""
+    f = features
+    point = f[row, at] == f[row, at + 1] and f[row, at + 2] == f[row, at + 3] and f[row, at + 4] == f[row, at + 5]
     x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
     front = behind = 0
     for corner in range(1 if point else 8):
-        px, py, w = project_point(m, width, height, f[at + (corner & 1)], f[at + 2 + ((corner >> 1) & 1)],
-                                  f[at + 4 + (corner >> 2)])
+        px, py, w = project_point(query, f[row, at + (corner & 1)], f[row, at + 2 + ((corner >> 1) & 1)],
+                                  f[row, at + 4 + (corner >> 2)])
         if w > 0:
             front += 1
             x0, x1, y0, y1 = min(x0, px), max(x1, px), min(y0, py), max(y1, py)

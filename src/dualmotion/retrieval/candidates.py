@@ -33,38 +33,51 @@ def point3(points: np.ndarray, w: int, t: int) -> tuple[float, float, float]:
 
 
 @njit(cache=True)
-def projected_path(points, w, query):
-    """Candidate ``w``'s points on the canvas ``(P, 2)`` and the arc length at each ``(P,)``, measured
-    as they are made with :func:`~dualmotion.sketch.stroke.resample`'s arithmetic; empty if a point
-    is behind the eye."""
-    length = points.shape[1]
-    m = query[:16].reshape((4, 4))
-    pixels = np.empty((length, 2))
-    cumulative = np.zeros(length)
-    for t in range(length):
+def project_path(points, w, query, pixels) -> bool:
+    """Candidate ``w``'s points on the canvas into ``pixels (P, 2)``; False if a point is behind the eye."""
+    for t in range(points.shape[1]):
         x, y, z = point3(points, w, t)
-        pixels[t, 0], pixels[t, 1], cw = project_point(m, query[16], query[17], x, y, z)
+        pixels[t, 0], pixels[t, 1], cw = project_point(query, x, y, z)
         if cw <= 0:
-            return np.empty((0, 2)), np.empty(0)
-        if t:
-            dx, dy = pixels[t, 0] - pixels[t - 1, 0], pixels[t, 1] - pixels[t - 1, 1]
-            cumulative[t] = cumulative[t - 1] + np.sqrt(dx * dx + dy * dy)
-    return pixels, cumulative
+            return False
+    return True
+
+
+@njit(cache=True)
+def arc_lengths(pixels, cumulative):
+    """The arc length at each point of ``pixels (P, 2)`` into ``cumulative (P,)``, with
+    :func:`~dualmotion.sketch.stroke.resample`'s arithmetic."""
+    cumulative[0] = 0.0
+    for t in range(1, pixels.shape[0]):
+        dx, dy = pixels[t, 0] - pixels[t - 1, 0], pixels[t, 1] - pixels[t - 1, 1]
+        cumulative[t] = cumulative[t - 1] + np.sqrt(dx * dx + dy * dy)
+
+
+@njit(cache=True)
+def ground_curve(points, w, query, out):
+    """Ground candidate ``w`` turned about its start by :func:`ground_yaw` and moved to the stroke's
+    start, into ``out (P, 2)``."""
+    yaw = ground_yaw(points[w], query)
+    for t in range(points.shape[1]):
+        x, z = turn_ground(np.float64(points[w, t, 0]), np.float64(points[w, t, 1]), yaw)
+        out[t, 0] = x + query[0]
+        out[t, 1] = z + query[1]
 
 
 @njit(cache=True)
 def candidate_curve(points, w, project, query, n):
-    """The ``(n, 2)`` curve candidate ``w`` is compared as, or ``(0, 2)`` if it is behind the eye."""
-    length = points.shape[1]
-    if project:
-        pixels, cumulative = projected_path(points, w, query)
-        return resample_along(pixels, cumulative, n) if len(pixels) else pixels
-    yaw = ground_yaw(points[w], query)
-    curve = np.empty((length, 2))
-    for t in range(length):
-        x, z = turn_ground(np.float64(points[w, t, 0]), np.float64(points[w, t, 1]), yaw)
-        curve[t, 0] = x + query[0]
-        curve[t, 1] = z + query[1]
+    """The ``(n, 2)`` curve candidate ``w`` is compared as, or ``(0, 2)`` if it is behind the eye
+    (the search itself fills buffers of its own with the functions above)."""
+    if not project:
+        curve = np.empty((points.shape[1], 2))
+        ground_curve(points, w, query, curve)
+        return curve
+    pixels, cumulative = np.empty((points.shape[1], 2)), np.empty(points.shape[1])
+    if not project_path(points, w, query, pixels):
+        return np.empty((0, 2))
+    arc_lengths(pixels, cumulative)
+    curve = np.empty((n, 2))
+    resample_along(pixels, cumulative, curve)
     return curve
 
 

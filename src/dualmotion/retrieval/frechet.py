@@ -30,34 +30,41 @@ def frechet_squared(p: np.ndarray, q: np.ndarray, limit: float, partial: bool) -
     computed only from its first to its last column within the limit (a band
     along the diagonal for curves that match).
     """
+    return frechet_within(p, q, limit, partial, np.empty((2, q.shape[0])))
+
+
+@njit(cache=True)
+def frechet_within(p, q, limit, partial, rows):
+    """:func:`frechet_squared` with the caller's scratch ``rows (2, m)`` (the search's threads keep their own)."""
     n, m = p.shape[0], q.shape[0]
-    previous = np.empty(m)
-    current = np.empty(m)
+    # rows[previous] is the row above, rows[1 - previous] the one being filled.
+    previous = 0
     c, low, high = 0.0, 0, -1
     for j in range(m):
         c = max(c, (p[0, 0] - q[j, 0]) ** 2 + (p[0, 1] - q[j, 1]) ** 2)
         if c > limit:
             break
-        previous[j], high = c, j
+        rows[previous, j], high = c, j
     for i in range(1, n):
         if high < low:
             return np.inf
         px, py = p[i, 0], p[i, 1]
+        current = 1 - previous
         # Columns low..high: the row above is known there. A cell above the
         # limit keeps its value: it can only be the smallest of three if all
         # three are above the limit, and then so is whatever it leads to.
         c = diagonal = np.inf
         for j in range(low, high + 1):
-            up = previous[j]
+            up = rows[previous, j]
             reach = min(min(up, diagonal), c)
             d = (px - q[j, 0]) ** 2 + (py - q[j, 1]) ** 2
             c = reach if reach > d else d
-            current[j] = c
+            rows[current, j] = c
             diagonal = up
         next_low, next_high = low, high
-        while next_low <= high and current[next_low] > limit:
+        while next_low <= high and rows[current, next_low] > limit:
             next_low += 1
-        while next_high >= next_low and current[next_high] > limit:
+        while next_high >= next_low and rows[current, next_high] > limit:
             next_high -= 1
         # Beyond high only the diagonal (once) and the cell to the left can reach.
         reach = min(diagonal, c)
@@ -68,16 +75,19 @@ def frechet_squared(p: np.ndarray, q: np.ndarray, limit: float, partial: bool) -
             c = reach if reach > d else d
             if c > limit:
                 break
-            current[j] = reach = c
+            rows[current, j] = reach = c
             next_high = j
             next_low = min(next_low, j)
         low, high = next_low, next_high
-        previous, current = current, previous
+        previous = current
     if high < low:
         return np.inf
     if partial:
-        return previous[low:high + 1].min()
-    return previous[m - 1] if high == m - 1 else np.inf
+        best = np.inf
+        for j in range(low, high + 1):
+            best = min(best, rows[previous, j])
+        return best
+    return rows[previous, m - 1] if high == m - 1 else np.inf
 
 
 @njit(cache=True)

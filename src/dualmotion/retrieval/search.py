@@ -28,9 +28,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from dualmotion.retrieval.bounds import lower_bound, path_bound, summarise, turned_prefix_bound
-from dualmotion.retrieval.candidates import candidate_curve, path_length, projected_path
-from dualmotion.retrieval.frechet import frechet_squared
+from dualmotion.retrieval.bounds import CHUNKS, lower_bound, path_bound, summarise, turned_prefix_bound
+from dualmotion.retrieval.candidates import arc_lengths, ground_curve, path_length, project_path
+from dualmotion.retrieval.frechet import frechet_within
 from dualmotion.sketch.stroke import resample_along
 from dualmotion.retrieval.index import LEAF
 
@@ -46,6 +46,9 @@ FIRST_ROUND = 64
 SORTED = 4096
 SERIAL = 128
 ROUND = 256
+# A parallel loop's candidates go in runs of PART, each run with buffers of its own: allocating in
+# every iteration (as making an array of a row does) serialises the threads.
+PART = 16
 
 
 @njit(cache=True)
@@ -60,7 +63,7 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     ``partial`` matches the stroke to the best prefix of each candidate.
     """
     summary = summarise(stroke, project, query)
-    how = (points, project, query, stroke, summary, partial)
+    how = (points, project, query, stroke, summary, partial, _scratch(points, len(stroke)))
     leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial, np.inf)
     best = np.full(k, np.inf)
     best_window = np.full(k, -1, dtype=np.int64)
@@ -82,7 +85,7 @@ def search(points, features, leaf_features, leaf_start, original, project, query
 def _first_round(features, leaf_bound, leaf_start, how, found):
     """Evaluate the windows with the smallest bounds in the leaves with the smallest bounds, to bring
     the limit down before any other window is looked at; their rows, sorted."""
-    points, project, query, stroke, summary, partial = how
+    points, project, query, _, summary, partial, _ = how
     size = max(len(found[2]), min(len(points) // FIRST_SHARE, FIRST_ROUND))
     rows = _rows_of(leaf_start, _smallest(leaf_bound, size // LEAF + 2))
     bound = _bounds(features, rows, project, query, summary, partial, np.inf)
@@ -139,17 +142,18 @@ def _other_rounds(rows, bound, done, how, found):
 def _one(row, bound, how, found):
     """Evaluate one candidate in the calling thread, unless its ``bound`` exceeds the limit: its upper
     bound, then its distance within the limit that leaves, into the top k."""
-    points, project, query, stroke, summary, partial = how
+    points, project, query, stroke, summary, partial, scratch = how
     original, upper, best, best_window = found
     k = len(best)
     if bound > min(upper[k - 1], best[k - 1]):
         return
-    curve = _curve_within(points, row, project, query, stroke, summary[9], min(upper[k - 1], best[k - 1]))
-    aligned = _aligned(stroke, curve, summary[11], partial)
-    _push(upper, aligned)
+    if not _curve_within(points, row, project, query, stroke, summary[9], min(upper[k - 1], best[k - 1]), scratch):
+        return
+    curve = scratch[3]
+    _push(upper, _aligned(stroke, curve, summary[11], partial))
     limit = min(upper[k - 1], best[k - 1])
-    if aligned < np.inf and bound <= limit:
-        _insert(best, best_window, frechet_squared(stroke, curve, limit, partial), original[row])
+    if bound <= limit:
+        _insert(best, best_window, frechet_within(stroke, curve, limit, partial, scratch[4]), original[row])
 
 
 @njit(cache=True)
@@ -163,7 +167,7 @@ def _contains(ordered, value):
 def _round(batch, bound, how, found):
     """Evaluate candidates ``batch`` (lower bounds ``bound``): their upper bounds first lower the limit,
     then the exact distances of those whose lower bound stays within it go into the top k."""
-    points, project, query, stroke, summary, partial = how
+    points, project, query, stroke, summary, partial, _ = how
     original, upper, best, best_window = found
     k = len(best)
     curves, aligned = _curves(points, batch, project, query, stroke, summary, partial,
@@ -184,7 +188,7 @@ def _bounds(features, rows, project, query, summary, partial, limit):
     """Lower bounds of ``rows`` of ``features`` (those above ``limit`` perhaps not all of it)."""
     out = np.empty(len(rows))
     for i in prange(len(rows)):
-        out[i] = lower_bound(features[rows[i]], project, query, summary, partial, limit)
+        out[i] = lower_bound(features, rows[i], project, query, summary, partial, limit)
     return out
 
 
@@ -202,46 +206,63 @@ def _curves(points, rows, project, query, stroke, summary, partial, limit):
     or one provably beyond ``limit``)."""
     n = len(stroke)
     curves = np.empty((len(rows), n, 2))
-    aligned = np.empty(len(rows))
-    for i in prange(len(rows)):
-        curve = _curve_within(points, rows[i], project, query, stroke, summary[9], limit)
-        aligned[i] = _aligned(stroke, curve, summary[11], partial)
-        for t in range(len(curve)):
-            curves[i, t, 0], curves[i, t, 1] = curve[t, 0], curve[t, 1]
+    aligned = np.full(len(rows), np.inf)
+    for part in prange((len(rows) + PART - 1) // PART):
+        scratch = _scratch(points, n)
+        curve = scratch[3]
+        for i in range(part * PART, min((part + 1) * PART, len(rows))):
+            if _curve_within(points, rows[i], project, query, stroke, summary[9], limit, scratch):
+                aligned[i] = _aligned(stroke, curve, summary[11], partial)
+                for t in range(n):
+                    curves[i, t, 0], curves[i, t, 1] = curve[t, 0], curve[t, 1]
     return curves, aligned
 
 
 @njit(cache=True)
-def _curve_within(points, row, project, query, stroke, slack, limit):
-    """Candidate ``row``'s curve, or none (``(0, 2)``) if it is behind the eye or its projected
-    points already show it beyond ``limit`` (:func:`~dualmotion.retrieval.bounds.path_bound`:
+def _curve_within(points, row, project, query, stroke, slack, limit, scratch) -> bool:
+    """Candidate ``row``'s curve into ``scratch``'s; False if it has none (behind the eye) or its
+    projected points already show it beyond ``limit`` (:func:`~dualmotion.retrieval.bounds.path_bound`:
     cheaper than the curve's resampling and distance it saves)."""
+    pixels, cumulative, work, curve, _ = scratch
     if not project:
-        return candidate_curve(points, row, project, query, len(stroke))
-    pixels, cumulative = projected_path(points, row, query)
-    if not len(pixels) or path_bound(pixels, stroke, limit, slack) > limit:
-        return np.empty((0, 2))
-    return resample_along(pixels, cumulative, len(stroke))
+        if points.shape[1] != len(stroke):  # ground paths are resampled as the stroke is
+            return False
+        ground_curve(points, row, query, curve)
+        return True
+    if not project_path(points, row, query, pixels) or path_bound(pixels, stroke, limit, slack, work) > limit:
+        return False
+    arc_lengths(pixels, cumulative)
+    resample_along(pixels, cumulative, curve)
+    return True
+
+
+@njit(cache=True)
+def _scratch(points, n):
+    """Buffers for evaluating candidates of ``points`` against a stroke of ``n`` points, one at a time:
+    canvas points, their arc lengths, path_bound's boxes, the curve, Fréchet's two rows."""
+    length = points.shape[1]
+    return (np.empty((length, 2)), np.empty(length), np.empty((CHUNKS, 5)), np.empty((n, 2)), np.empty((2, n)))
 
 
 @njit(parallel=True, cache=True)
 def _distances(curves, aligned, stroke, limit, partial):
     """Squared distances of ``curves`` to ``stroke`` (``inf`` above ``limit`` or without a curve)."""
-    out = np.empty(len(curves))
-    for i in prange(len(curves)):
-        out[i] = frechet_squared(stroke, curves[i], limit, partial) if aligned[i] < np.inf else np.inf
+    out = np.full(len(curves), np.inf)
+    for part in prange((len(curves) + PART - 1) // PART):
+        rows = np.empty((2, curves.shape[1]))
+        for i in range(part * PART, min((part + 1) * PART, len(curves))):
+            if aligned[i] < np.inf:
+                out[i] = frechet_within(stroke, curves[i], limit, partial, rows)
     return out
 
 
 @njit(cache=True)
 def _aligned(stroke, curve, stroke_length, partial):
-    """Squared longest leash of a coupling walking both curves at the same pace: point i with
-    point i, or in partial mode with the point as far along the curve as the stroke is long
-    (``inf`` for no curve). Any coupling bounds the distance from above.
+    """Squared longest leash of a coupling walking both curves (of as many points) at the same
+    pace: point i with point i, or in partial mode with the point as far along the curve as the
+    stroke is long. Any coupling bounds the distance from above.
     """
     n = len(stroke)
-    if len(curve) != n:
-        return np.inf
     pace = 1.0
     if partial:
         length = path_length(curve)

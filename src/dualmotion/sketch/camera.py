@@ -141,7 +141,7 @@ class Camera:
         points = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 3))
         pixels = np.empty((len(points), 2))
         w = np.empty(len(points))
-        project_points(self.view_projection, self.width, self.height, points, pixels, w)
+        project_points(flat_view(self.view_projection, self.width, self.height), points, pixels, w)
         return pixels, w > 0
 
     def unproject_to_ground(self, pixels: np.ndarray) -> np.ndarray:
@@ -186,24 +186,36 @@ def cast_to_ground(inverse, m, width, height, pixels, hits):
     return -1
 
 
+def flat_view(matrix: np.ndarray, width: float, height: float) -> np.ndarray:
+    """``[matrix (16, row-major), width, height]``: a view-projection and its canvas as the compiled
+    projections read them.
+
+    >>> flat_view(np.eye(4), 800, 600).shape
+    (18,)
+    """
+    return np.concatenate([np.asarray(matrix, dtype=float).ravel(), [width, height]])
+
+
 @njit(cache=True, error_model="numpy")
-def project_point(m, width, height, x, y, z):
-    """Canvas pixel ``(x_px, y_px)`` and clip ``w`` of world point ``(x, y, z)`` through matrix ``m``.
+def project_point(view, x, y, z):
+    """Canvas pixel ``(x_px, y_px)`` and clip ``w`` of world point ``(x, y, z)`` through ``view``
+    (:func:`flat_view`).
 
     Compiled so that the search kernels project candidates with exactly the
-    arithmetic of ``Camera.project``.
+    arithmetic of ``Camera.project``; the view is flat so that hot loops read
+    it without making an array of it each time.
     """
-    cx = m[0, 0] * x + m[0, 1] * y + m[0, 2] * z + m[0, 3]
-    cy = m[1, 0] * x + m[1, 1] * y + m[1, 2] * z + m[1, 3]
-    cw = m[3, 0] * x + m[3, 1] * y + m[3, 2] * z + m[3, 3]
-    return (cx / cw + 1.0) * 0.5 * width, (1.0 - cy / cw) * 0.5 * height, cw
+    cx = view[0] * x + view[1] * y + view[2] * z + view[3]
+    cy = view[4] * x + view[5] * y + view[6] * z + view[7]
+    cw = view[12] * x + view[13] * y + view[14] * z + view[15]
+    return (cx / cw + 1.0) * 0.5 * view[16], (1.0 - cy / cw) * 0.5 * view[17], cw
 
 
 @njit(cache=True, error_model="numpy")
-def project_points(m, width, height, points, pixels, w):
-    """Fill ``pixels (N, 2)`` and clip ``w (N,)`` for ``points (N, 3)``."""
+def project_points(view, points, pixels, w):
+    """Fill ``pixels (N, 2)`` and clip ``w (N,)`` for ``points (N, 3)`` through ``view`` (:func:`flat_view`)."""
     for i in range(points.shape[0]):
-        pixels[i, 0], pixels[i, 1], w[i] = project_point(m, width, height, points[i, 0], points[i, 1], points[i, 2])
+        pixels[i, 0], pixels[i, 1], w[i] = project_point(view, points[i, 0], points[i, 1], points[i, 2])
 
 
 def perspective(fov_deg: float, aspect: float, near: float, far: float) -> np.ndarray:

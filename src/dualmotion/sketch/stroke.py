@@ -60,15 +60,17 @@ def resample(polyline: np.ndarray, n: int) -> np.ndarray:
             delta = polyline[i, d] - polyline[i - 1, d]
             step += delta * delta
         cumulative[i] = cumulative[i - 1] + np.sqrt(step)
-    return resample_along(polyline, cumulative, n)
+    out = np.empty((n, dims))
+    resample_along(polyline, cumulative, out)
+    return out
 
 
 @njit(cache=True)
-def resample_along(polyline: np.ndarray, cumulative: np.ndarray, n: int) -> np.ndarray:
-    """:func:`resample` given the arc length ``cumulative (M,)`` at each point, for a caller that
-    measured it as it made the points (the search, projecting candidates)."""
+def resample_along(polyline: np.ndarray, cumulative: np.ndarray, out: np.ndarray) -> None:
+    """:func:`resample` into ``out (n, D)`` given the arc length ``cumulative (M,)`` at each point, for a
+    caller that measured it as it made the points and keeps its own buffers (the search)."""
     m, dims = polyline.shape
-    out = np.empty((n, dims))
+    n = out.shape[0]
     total = cumulative[m - 1]
     segment = 0
     for k in range(n):
@@ -85,7 +87,6 @@ def resample_along(polyline: np.ndarray, cumulative: np.ndarray, n: int) -> np.n
     for d in range(dims):
         out[0, d] = polyline[0, d]
         out[n - 1, d] = polyline[m - 1, d]
-    return out
 
 
 @njit(cache=True)
