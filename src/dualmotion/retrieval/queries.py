@@ -28,7 +28,7 @@ from dualmotion.compose.placement import parse_placement
 from dualmotion.compose.design import Design
 from dualmotion.errors import CameraError, CompositionError, DatabaseError, StrokeError
 from dualmotion.motion.body_frame import yaw_rotation
-from dualmotion.sketch.camera import Camera, project_points
+from dualmotion.sketch.camera import Camera, flat_view, project_points
 from dualmotion.retrieval.candidates import ground_yaw, path_length
 from dualmotion.retrieval.grafted import LeftOut, grafted_candidates
 from dualmotion.retrieval.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
@@ -45,8 +45,9 @@ FAR_PIXELS = 1e6
 # Metres from the origin a placement may reach (the HTTP API's bound): farther,
 # float32 positions would lose millimetres.
 WORLD = 1e4
-# Rough serial cost of bounding one window, for choosing how many cores a search uses.
-WINDOW_NS = 40.0
+# Serial cost of bounding one window (its first point, last point and box through the camera: ten
+# projections, about 90 ns), for choosing how many cores a search uses.
+WINDOW_NS = 90.0
 
 
 def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen", k: int = 5,
@@ -173,7 +174,7 @@ def placeable(ground: np.ndarray) -> np.ndarray:
 
 def projection_query(matrix: np.ndarray, camera: Camera) -> np.ndarray:
     """The search's query vector for candidates seen through ``matrix`` on ``camera``'s canvas."""
-    return np.concatenate([matrix.ravel(), [camera.width, camera.height]])
+    return flat_view(matrix, camera.width, camera.height)
 
 
 def ground_query(stroke: np.ndarray, partial: bool, turn: bool) -> np.ndarray:
@@ -203,7 +204,7 @@ def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, ca
         turns = yaw_rotation(yaws).as_matrix()
         flat = np.einsum("kij,ktj->kti", turns, flat)
     pixels, w = np.empty((flat.size // 3, 2)), np.empty(flat.size // 3)
-    project_points(np.ascontiguousarray(matrix), camera.width, camera.height, flat.reshape(-1, 3), pixels, w)
+    project_points(projection_query(matrix, camera), flat.reshape(-1, 3), pixels, w)
     pixels, seen = pixels.reshape(*flat.shape[:2], 2), (w > 0).reshape(flat.shape[:2])
     return [np.clip(p[s], -FAR_PIXELS, FAR_PIXELS) for p, s in zip(pixels, seen)]
 
