@@ -36,7 +36,6 @@ from dualmotion.retrieval.index import (Candidates, global_candidates, ground_ca
 from dualmotion.retrieval.match import Match
 from dualmotion.retrieval.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
-from dualmotion.retrieval.threads import cores_for
 from dualmotion.retrieval.turn import heading_of
 
 SPACES = ("screen", "ground")
@@ -45,9 +44,6 @@ FAR_PIXELS = 1e6
 # Metres from the origin a placement may reach (the HTTP API's bound): farther,
 # float32 positions would lose millimetres.
 WORLD = 1e4
-# Serial cost of bounding one window (its first point, last point and box through the camera: ten
-# projections, about 90 ns), for choosing how many cores a search uses.
-WINDOW_NS = 90.0
 
 
 def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen", k: int = 5,
@@ -153,10 +149,8 @@ def _search(candidates: Candidates, project: bool, query: np.ndarray, stroke: np
             partial: bool) -> tuple[np.ndarray, np.ndarray]:
     if not len(candidates.points):
         return np.zeros(0, np.int64), np.zeros(0)
-    with cores_for(len(candidates.points) * WINDOW_NS):
-        found, distances, _ = search(candidates.points, candidates.features, candidates.leaf_features,
-                                  candidates.leaf_start, candidates.original, project, query, stroke, k,
-                                  bool(partial))
+    found, distances, _ = search(candidates.points, candidates.features, candidates.leaf_features,
+                                 candidates.leaf_start, candidates.original, project, query, stroke, k, bool(partial))
     if project and len(candidates.points) and not len(found):
         raise CameraError("the camera puts every window's trajectory behind the eye: look toward the character")
     return found, distances

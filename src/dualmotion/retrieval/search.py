@@ -33,6 +33,7 @@ from dualmotion.retrieval.candidates import arc_lengths, ground_curve, path_leng
 from dualmotion.retrieval.frechet import frechet_within
 from dualmotion.sketch.stroke import resample_along
 from dualmotion.retrieval.index import LEAF
+from dualmotion.retrieval.threads import cores_for
 
 # The first round (windows with the smallest bounds: they bring the limit
 # down most) takes one window in FIRST_SHARE, at least k, at most FIRST_ROUND.
@@ -46,12 +47,16 @@ FIRST_ROUND = 64
 SORTED = 4096
 SERIAL = 128
 ROUND = 256
+# Serial cost of bounding one window (its first point, last point and box through the camera: ten
+# projections, about 90 ns) and of evaluating one (its points through the camera and path_bound, about
+# 1.5 us), for choosing how many cores each step of a search uses.
+BOUND_NS = 90.0
+CANDIDATE_NS = 1500.0
 # A parallel loop's candidates go in runs of PART, each run with buffers of its own: allocating in
 # every iteration (as making an array of a row does) serialises the threads.
 PART = 16
 
 
-@njit(cache=True)
 def search(points, features, leaf_features, leaf_start, original, project, query, stroke, k, partial):
     """Database indices and distances of the ``k`` best candidates, best first (fewer if fewer are valid),
     and how many windows were bounded one by one and how many built as curves.
@@ -61,24 +66,37 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     ``project`` and ``query`` say how a candidate becomes a curve
     (:mod:`dualmotion.retrieval.candidates`); ``stroke (n, 2)`` is resampled;
     ``partial`` matches the stroke to the best prefix of each candidate.
+
+    The first round runs on one core; the bounds and the other rounds on as many as their work,
+    known only once the first round has set the limit, is worth (:func:`~dualmotion.retrieval.threads.cores_for`).
     """
+    with cores_for(0):
+        how, found, leaf_bound, first = _first(points, features, leaf_features, leaf_start, original, project,
+                                               query, stroke, k, partial)
+    upper, best, best_window = found[1], found[2], found[3]
+    limit = min(upper[k - 1], best[k - 1])
+    rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= limit)[0])
+    summary = how[4]
+    with cores_for(len(rows) * BOUND_NS):
+        bound = _bounds(features, rows, project, query, summary, partial, limit)
+        if not project and query[4] != 0 and partial:
+            _tighten_turned(points, features, rows, bound, limit, summary)
+    with cores_for(np.count_nonzero(bound <= limit) * CANDIDATE_NS):
+        built = len(first) + _other_rounds(rows, bound, first, how, found)
+    valid = best_window >= 0
+    return best_window[valid], np.sqrt(best[valid]), np.array([len(rows), built])
+
+
+@njit(cache=True)
+def _first(points, features, leaf_features, leaf_start, original, project, query, stroke, k, partial):
+    """The leaves' bounds and the first round: what the search needs to go on (its ``how`` and ``found``),
+    the leaves' bounds and the first round's rows."""
     summary = summarise(stroke, project, query)
     how = (points, project, query, stroke, summary, partial, _scratch(points, len(stroke)))
     leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial, np.inf)
-    best = np.full(k, np.inf)
-    best_window = np.full(k, -1, dtype=np.int64)
     # Each window is in one round, so the rounds' upper bounds are of distinct windows.
-    upper = np.full(k, np.inf)
-    found = (original, upper, best, best_window)
-    first = _first_round(features, leaf_bound, leaf_start, how, found)
-    limit = min(upper[k - 1], best[k - 1])
-    rows = _rows_of(leaf_start, np.nonzero(leaf_bound <= limit)[0])
-    bound = _bounds(features, rows, project, query, summary, partial, limit)
-    if not project and query[4] != 0 and partial:
-        _tighten_turned(points, features, rows, bound, limit, summary)
-    built = len(first) + _other_rounds(rows, bound, first, how, found)
-    valid = best_window >= 0
-    return best_window[valid], np.sqrt(best[valid]), np.array([len(rows), built])
+    found = (original, np.full(k, np.inf), np.full(k, np.inf), np.full(k, -1, dtype=np.int64))
+    return how, found, leaf_bound, _first_round(features, leaf_bound, leaf_start, how, found)
 
 
 @njit(cache=True)

@@ -22,7 +22,7 @@ PARALLEL_NS = 300_000
 def cores_for(work_ns: float) -> Iterator[None]:
     """Run the block's kernels on every core if ``work_ns`` of serial work is worth it, else on one.
 
-    >>> with cores_for(n_windows * 40.0):   # doctest: +SKIP
+    >>> with cores_for(len(rows) * BOUND_NS):   # doctest: +SKIP
     ...     bounds = projected_bounds(...)
     """
     previous = numba.get_num_threads()
