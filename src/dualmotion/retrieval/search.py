@@ -168,10 +168,12 @@ def _one(row, bound, how, found):
     if not _curve_within(points, row, project, query, stroke, summary[9], min(upper[k - 1], best[k - 1]), scratch):
         return
     curve = scratch[3]
-    _push(upper, _aligned(stroke, curve, summary[11], partial))
+    aligned = _aligned(stroke, curve, summary[11], partial)
+    _push(upper, aligned)
     limit = min(upper[k - 1], best[k - 1])
-    if bound <= limit:
-        _insert(best, best_window, frechet_within(stroke, curve, limit, partial, scratch[4]), original[row])
+    if bound <= limit:  # within its own upper bound the distance is exact, and computed in a narrower band
+        _insert(best, best_window, frechet_within(stroke, curve, min(limit, aligned), partial, scratch[4]),
+                original[row])
 
 
 @njit(cache=True)
@@ -264,13 +266,14 @@ def _scratch(points, n):
 
 @njit(parallel=True, cache=True)
 def _distances(curves, aligned, stroke, limit, partial):
-    """Squared distances of ``curves`` to ``stroke`` (``inf`` above ``limit`` or without a curve)."""
+    """Squared distances of ``curves`` to ``stroke`` (``inf`` above ``limit`` or without a curve), each
+    computed within the smaller of the limit and its upper bound ``aligned``, below which it lies."""
     out = np.full(len(curves), np.inf)
     for part in prange((len(curves) + PART - 1) // PART):
         rows = np.empty((2, curves.shape[1]))
         for i in range(part * PART, min((part + 1) * PART, len(curves))):
             if aligned[i] < np.inf:
-                out[i] = frechet_within(stroke, curves[i], limit, partial, rows)
+                out[i] = frechet_within(stroke, curves[i], min(limit, aligned[i]), partial, rows)
     return out
 
 
