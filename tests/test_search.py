@@ -16,7 +16,7 @@ from scipy.spatial.transform import Rotation
 from dualmotion.database import LIMBS
 from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
 from dualmotion.sketch import Camera, Orbit, local_camera
-from dualmotion.retrieval.bounds import CHUNKS, SLACK, path_bound
+from dualmotion.retrieval.bounds import CHUNKS, SLACK, path_within
 from dualmotion.retrieval.frechet import frechet, frechet_reference, frechet_squared
 from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.index import ground_candidates
@@ -227,11 +227,12 @@ def test_kernel_distances_are_the_papers_recurrence(db):
 
 
 @pytest.mark.parametrize("partial", [False, True])
-def test_path_bound_never_exceeds_the_distance(partial):
-    # The bound read off a candidate's projected points before its curve is made: random walks,
+def test_path_within_never_drops_a_candidate_within_its_distance(partial):
+    # The test read off a candidate's projected points before its curve is made: random walks,
     # loops and paths doubling back, against the curve itself, its beginnings, and noisy copies.
     rng = np.random.default_rng(11)
     t = np.linspace(0, 1, 100)[:, None]
+    boxes = np.empty((CHUNKS, 4))
     tight = 0
     for trial in range(600):
         size = rng.uniform(20, 200)
@@ -242,8 +243,8 @@ def test_path_bound_never_exceeds_the_distance(partial):
         start = curve[: rng.integers(2, N + 1)] if trial % 2 else curve
         stroke = resample(start + rng.normal(0, rng.uniform(0, size / 5), start.shape) * (trial % 5 > 0), N)
         exact = frechet_squared(stroke, curve, np.inf, partial)
-        # With the slack every bound is shrunk by (the search's summary): rounding never lifts it over.
-        bound = path_bound(pixels, stroke, np.inf, SLACK * (1 + np.abs(stroke).max()), np.empty((CHUNKS, 5)))
-        assert bound <= exact, (trial, bound, exact)
-        tight += bound > 0.5 * exact
-    assert tight > 150  # and it is not a trivial bound
+        # With the slack the limit is widened by (the search's summary): rounding never drops the curve.
+        slack = SLACK * (1 + np.abs(stroke).max())
+        assert path_within(pixels, stroke, exact, slack, boxes), (trial, exact)
+        tight += not path_within(pixels, stroke, 0.5 * exact, slack, boxes)
+    assert tight > 150  # and it is not a trivial test

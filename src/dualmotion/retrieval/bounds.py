@@ -15,7 +15,7 @@ coupling must pair:
   (which no turn changes), and for single windows the stroke side of the box
   once the window's turn is known (:func:`turned_prefix_bound`);
 - for a projected window about to be built, its canvas points boxed in runs
-  of frames, taken in order (:func:`path_bound`): the curve is a tenth of
+  of frames, taken in order (:func:`path_within`): the curve is a tenth of
   the work it saves, and on one body, where every head path rides the same
   torso and hundreds of windows pass the other bounds, it leaves a few dozen.
 
@@ -49,7 +49,7 @@ from dualmotion.retrieval.turn import heading_of, prefix_heading, turn_ground
 # corners, a turned frame) may overshoot it by rounding; shrinking them by
 # this much of the stroke's scale keeps them bounds.
 SLACK = 1e-9
-# Runs of frames a projected candidate's points are boxed in for path_bound().
+# Runs of frames a projected candidate's points are boxed in for path_within().
 CHUNKS = 8
 
 
@@ -122,15 +122,17 @@ def turned_prefix_bound(path, f, summary) -> float:
 
 
 @njit(cache=True)
-def path_bound(pixels, stroke, limit, slack, work) -> float:
-    """Squared bound for a projected candidate from its canvas points ``pixels (P, 2)``, before its
-    curve is made: cut into ``CHUNKS`` runs of frames, each in its box (neighbouring runs share a
-    frame, so every segment, and every point resampled on it, lies in one box), a coupling takes
-    the boxes in order. Each stroke point is paired with some curve point, the first of which lies
-    in a box no earlier than the previous stroke point's: the smallest over such monotone
-    assignments of the largest stroke-point-to-box distance bounds the distance, full or partial.
-    Stops once every assignment exceeds ``limit``; shrunk by ``slack`` (the summary's) like every bound.
-    ``work (CHUNKS, 5)`` is the caller's scratch: each box, and the best cost of a pair in it.
+def path_within(pixels, stroke, limit, slack, boxes) -> bool:
+    """Whether a projected candidate may lie within ``limit`` (squared) of the stroke, from its canvas
+    points ``pixels (P, 2)`` before its curve is made (False proves it does not): cut into ``CHUNKS``
+    runs of frames, each in its box (neighbouring runs share a frame, so every segment, and every
+    point resampled on it, lies in one box), a coupling takes the boxes in order. Each stroke point
+    is paired with some curve point in a box no earlier than the previous stroke point's, the first
+    with the first frame's. Such an assignment with every stroke point within the limit of its box
+    exists if and only if the greedy one does, which leaves each stroke point in the earliest box it
+    can reach (never later than any other assignment's): one pass along the stroke, full or partial.
+    The limit is widened by ``slack`` (the summary's), as every bound is shrunk by it. ``boxes
+    (CHUNKS, 4)`` is the caller's scratch.
     """
     last = pixels.shape[0] - 1
     for c in range(CHUNKS):
@@ -138,19 +140,15 @@ def path_bound(pixels, stroke, limit, slack, work) -> float:
         for t in range(c * last // CHUNKS, (c + 1) * last // CHUNKS + 1):
             x0, x1 = min(x0, pixels[t, 0]), max(x1, pixels[t, 0])
             y0, y1 = min(y0, pixels[t, 1]), max(y1, pixels[t, 1])
-        work[c, 0], work[c, 1], work[c, 2], work[c, 3], work[c, 4] = x0, y0, x1, y1, np.inf
-    # work[c, 4]: the best largest distance so far with the current stroke point's pair in box c.
-    work[0, 4] = best = _to_box(stroke[0, 0], stroke[0, 1], work[0, 0], work[0, 1], work[0, 2], work[0, 3])
-    for i in range(1, stroke.shape[0]):
-        earlier, best = np.inf, np.inf
-        for c in range(CHUNKS):
-            earlier = min(earlier, work[c, 4])
-            work[c, 4] = max(earlier, _to_box(stroke[i, 0], stroke[i, 1], work[c, 0], work[c, 1], work[c, 2],
-                                              work[c, 3]))
-            best = min(best, work[c, 4])
-        if best > limit:
-            break
-    return _shrink(best, slack)
+        boxes[c, 0], boxes[c, 1], boxes[c, 2], boxes[c, 3] = x0, y0, x1, y1
+    reach = (math.sqrt(limit) + slack) ** 2
+    box = 0
+    for i in range(stroke.shape[0]):
+        while _to_box(stroke[i, 0], stroke[i, 1], boxes[box, 0], boxes[box, 1], boxes[box, 2], boxes[box, 3]) > reach:
+            box += 1
+            if i == 0 or box == CHUNKS:
+                return False
+    return True
 
 
 @njit(cache=True)

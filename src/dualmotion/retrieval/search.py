@@ -13,7 +13,7 @@ window. The search
    one at a time, the rest in rounds spread over the cores.
 
 Before a candidate's curve is made, its projected points bound it once more
-(:func:`~dualmotion.retrieval.bounds.path_bound`). A round couples each
+(:func:`~dualmotion.retrieval.bounds.path_within`). A round couples each
 candidate with the stroke at the same pace: that
 coupling's longest leash is an upper bound, so the k-th smallest of them
 lowers the limit before the exact distances; each recurrence then computes
@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from dualmotion.retrieval.bounds import CHUNKS, lower_bound, path_bound, summarise, turned_prefix_bound
+from dualmotion.retrieval.bounds import CHUNKS, lower_bound, path_within, summarise, turned_prefix_bound
 from dualmotion.retrieval.candidates import arc_lengths, ground_curve, path_length, project_path
 from dualmotion.retrieval.frechet import frechet_within
 from dualmotion.sketch.stroke import resample_along
@@ -48,8 +48,8 @@ SORTED = 4096
 SERIAL = 128
 ROUND = 256
 # Serial cost of bounding one window (its first point, last point and box through the camera: ten
-# projections, about 90 ns) and of evaluating one (its points through the camera and path_bound, about
-# 1.5 us), for choosing how many cores each step of a search uses.
+# projections, about 90 ns) and of evaluating one (its points through the camera and path_within, about
+# 1 us), for choosing how many cores each step of a search uses.
 BOUND_NS = 90.0
 CANDIDATE_NS = 1500.0
 # A parallel loop's candidates go in runs of PART, each run with buffers of its own: allocating in
@@ -92,7 +92,10 @@ def _first(points, features, leaf_features, leaf_start, original, project, query
     """The leaves' bounds and the first round: what the search needs to go on (its ``how`` and ``found``),
     the leaves' bounds and the first round's rows."""
     summary = summarise(stroke, project, query)
-    how = (points, project, query, stroke, summary, partial, _scratch(points, len(stroke)))
+    # The calling thread's buffers, and the rounds' curves (once: hundreds of kilobytes, a round's own
+    # would be mapped afresh every time).
+    how = (points, project, query, stroke, summary, partial, _scratch(points, len(stroke)),
+           np.empty((ROUND, len(stroke), 2)))
     leaf_bound = _bounds(leaf_features, np.arange(len(leaf_features)), project, query, summary, partial, np.inf)
     # Each window is in one round, so the rounds' upper bounds are of distinct windows.
     found = (original, np.full(k, np.inf), np.full(k, np.inf), np.full(k, -1, dtype=np.int64))
@@ -103,7 +106,7 @@ def _first(points, features, leaf_features, leaf_start, original, project, query
 def _first_round(features, leaf_bound, leaf_start, how, found):
     """Evaluate the windows with the smallest bounds in the leaves with the smallest bounds, to bring
     the limit down before any other window is looked at; their rows, sorted."""
-    points, project, query, _, summary, partial, _ = how
+    points, project, query, _, summary, partial, _, _ = how
     size = max(len(found[2]), min(len(points) // FIRST_SHARE, FIRST_ROUND))
     rows = _rows_of(leaf_start, _smallest(leaf_bound, size // LEAF + 2))
     bound = _bounds(features, rows, project, query, summary, partial, np.inf)
@@ -160,7 +163,7 @@ def _other_rounds(rows, bound, done, how, found):
 def _one(row, bound, how, found):
     """Evaluate one candidate in the calling thread, unless its ``bound`` exceeds the limit: its upper
     bound, then its distance within the limit that leaves, into the top k."""
-    points, project, query, stroke, summary, partial, scratch = how
+    points, project, query, stroke, summary, partial, scratch, _ = how
     original, upper, best, best_window = found
     k = len(best)
     if bound > min(upper[k - 1], best[k - 1]):
@@ -187,11 +190,11 @@ def _contains(ordered, value):
 def _round(batch, bound, how, found):
     """Evaluate candidates ``batch`` (lower bounds ``bound``): their upper bounds first lower the limit,
     then the exact distances of those whose lower bound stays within it go into the top k."""
-    points, project, query, stroke, summary, partial, _ = how
+    points, project, query, stroke, summary, partial, _, curves = how
     original, upper, best, best_window = found
     k = len(best)
-    curves, aligned = _curves(points, batch, project, query, stroke, summary, partial,
-                              min(upper[k - 1], best[k - 1]))
+    aligned = _curves(points, batch, project, query, stroke, summary, partial, min(upper[k - 1], best[k - 1]),
+                      curves)
     for i in range(len(batch)):
         _push(upper, aligned[i])
     limit = min(upper[k - 1], best[k - 1])
@@ -221,11 +224,10 @@ def _tighten_turned(points, features, rows, bound, limit, summary):
 
 
 @njit(parallel=True, cache=True)
-def _curves(points, rows, project, query, stroke, summary, partial, limit):
-    """The curves of candidates ``rows`` ``(len(rows), n, 2)`` and their upper bounds (``inf``: no curve,
-    or one provably beyond ``limit``)."""
+def _curves(points, rows, project, query, stroke, summary, partial, limit, curves):
+    """The curves of candidates ``rows`` into ``curves[:len(rows)]`` and their upper bounds (``inf``: no
+    curve, or one provably beyond ``limit``)."""
     n = len(stroke)
-    curves = np.empty((len(rows), n, 2))
     aligned = np.full(len(rows), np.inf)
     for part in prange((len(rows) + PART - 1) // PART):
         scratch = _scratch(points, n)
@@ -235,21 +237,21 @@ def _curves(points, rows, project, query, stroke, summary, partial, limit):
                 aligned[i] = _aligned(stroke, curve, summary[11], partial)
                 for t in range(n):
                     curves[i, t, 0], curves[i, t, 1] = curve[t, 0], curve[t, 1]
-    return curves, aligned
+    return aligned
 
 
 @njit(cache=True)
 def _curve_within(points, row, project, query, stroke, slack, limit, scratch) -> bool:
     """Candidate ``row``'s curve into ``scratch``'s; False if it has none (behind the eye) or its
-    projected points already show it beyond ``limit`` (:func:`~dualmotion.retrieval.bounds.path_bound`:
+    projected points already show it beyond ``limit`` (:func:`~dualmotion.retrieval.bounds.path_within`:
     cheaper than the curve's resampling and distance it saves)."""
-    pixels, cumulative, work, curve, _ = scratch
+    pixels, cumulative, boxes, curve, _ = scratch
     if not project:
         if points.shape[1] != len(stroke):  # ground paths are resampled as the stroke is
             return False
         ground_curve(points, row, query, curve)
         return True
-    if not project_path(points, row, query, pixels) or path_bound(pixels, stroke, limit, slack, work) > limit:
+    if not project_path(points, row, query, pixels) or not path_within(pixels, stroke, limit, slack, boxes):
         return False
     arc_lengths(pixels, cumulative)
     resample_along(pixels, cumulative, curve)
@@ -259,19 +261,20 @@ def _curve_within(points, row, project, query, stroke, slack, limit, scratch) ->
 @njit(cache=True)
 def _scratch(points, n):
     """Buffers for evaluating candidates of ``points`` against a stroke of ``n`` points, one at a time:
-    canvas points, their arc lengths, path_bound's boxes, the curve, Fréchet's two rows."""
+    canvas points, their arc lengths, path_within's boxes, the curve, Fréchet's two rows."""
     length = points.shape[1]
-    return (np.empty((length, 2)), np.empty(length), np.empty((CHUNKS, 5)), np.empty((n, 2)), np.empty((2, n)))
+    return (np.empty((length, 2)), np.empty(length), np.empty((CHUNKS, 4)), np.empty((n, 2)), np.empty((2, n)))
 
 
 @njit(parallel=True, cache=True)
 def _distances(curves, aligned, stroke, limit, partial):
-    """Squared distances of ``curves`` to ``stroke`` (``inf`` above ``limit`` or without a curve), each
-    computed within the smaller of the limit and its upper bound ``aligned``, below which it lies."""
-    out = np.full(len(curves), np.inf)
-    for part in prange((len(curves) + PART - 1) // PART):
+    """Squared distances of the first ``len(aligned)`` ``curves`` to ``stroke`` (``inf`` above ``limit`` or
+    without a curve), each computed within the smaller of the limit and its upper bound ``aligned``,
+    below which it lies."""
+    out = np.full(len(aligned), np.inf)
+    for part in prange((len(aligned) + PART - 1) // PART):
         rows = np.empty((2, curves.shape[1]))
-        for i in range(part * PART, min((part + 1) * PART, len(curves))):
+        for i in range(part * PART, min((part + 1) * PART, len(aligned))):
             if aligned[i] < np.inf:
                 out[i] = frechet_within(stroke, curves[i], min(limit, aligned[i]), partial, rows)
     return out
