@@ -14,8 +14,8 @@ coupling must pair:
   stroke's farthest point from its start against the candidate's farthest
   (which no turn changes), and for single windows the stroke side of the box
   once the window's turn is known (:func:`turned_prefix_bound`);
-- for a projected window about to be built, its canvas points boxed in runs
-  of frames, taken in order (:func:`path_within`): the curve is a tenth of
+- for a projected window about to be built, its canvas points, each segment
+  in its box, taken in order (:func:`path_within`): the curve is a tenth of
   the work it saves, and on one body, where every head path rides the same
   torso and hundreds of windows pass the other bounds, it leaves a few dozen.
 
@@ -45,12 +45,12 @@ from dualmotion.sketch.camera import project_point
 from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.turn import heading_of, prefix_heading, turn_ground
 
+# Runs of frames path_within() boxes a projected candidate's canvas points in, for a first test.
+CHUNKS = 8
 # Bounds computed along another arithmetic path than the distance (box
 # corners, a turned frame) may overshoot it by rounding; shrinking them by
 # this much of the stroke's scale keeps them bounds.
 SLACK = 1e-9
-# Runs of frames a projected candidate's points are boxed in for path_within().
-CHUNKS = 8
 
 
 @njit(cache=True)
@@ -124,31 +124,59 @@ def turned_prefix_bound(path, f, summary) -> float:
 @njit(cache=True)
 def path_within(pixels, stroke, limit, slack, boxes) -> bool:
     """Whether a projected candidate may lie within ``limit`` (squared) of the stroke, from its canvas
-    points ``pixels (P, 2)`` before its curve is made (False proves it does not): cut into ``CHUNKS``
-    runs of frames, each in its box (neighbouring runs share a frame, so every segment, and every
-    point resampled on it, lies in one box), a coupling takes the boxes in order. Each stroke point
-    is paired with some curve point in a box no earlier than the previous stroke point's, the first
-    with the first frame's. Such an assignment with every stroke point within the limit of its box
-    exists if and only if the greedy one does, which leaves each stroke point in the earliest box it
-    can reach (never later than any other assignment's): one pass along the stroke, full or partial.
-    The limit is widened by ``slack`` (the summary's), as every bound is shrunk by it. ``boxes
-    (CHUNKS, 4)`` is the caller's scratch.
+    points ``pixels (P, 2)`` before its curve is made (False proves it does not).
+
+    Every point of the curve lies on a segment between two frames, so in that segment's box, the
+    curve's points in order; a coupling pairs each stroke point with a curve point on a segment no
+    earlier than the previous stroke point's, the first with the first frame. Such an assignment
+    with every stroke point within the limit of its segment's box exists if and only if the greedy
+    one does, which leaves each stroke point on the earliest segment it can reach (never later than
+    any other assignment's): one pass along the stroke and the frames, full or partial. The same
+    holds for runs of frames, each in its box (``CHUNKS`` of them, in ``boxes (CHUNKS, 4)``, the
+    caller's scratch), a looser test that is cheaper to fail: it goes first, and the segments' pass
+    skips every run whose box is out of reach. The limit is widened by ``slack`` (the summary's), as
+    every bound is shrunk by it.
     """
+    reach = (math.sqrt(limit) + slack) ** 2
     last = pixels.shape[0] - 1
-    for c in range(CHUNKS):
+    runs = CHUNKS if last >= CHUNKS else 0  # too few frames for runs: the segments alone
+    for c in range(runs):
         x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
-        for t in range(c * last // CHUNKS, (c + 1) * last // CHUNKS + 1):
+        for t in range(c * last // runs, (c + 1) * last // runs + 1):
             x0, x1 = min(x0, pixels[t, 0]), max(x1, pixels[t, 0])
             y0, y1 = min(y0, pixels[t, 1]), max(y1, pixels[t, 1])
         boxes[c, 0], boxes[c, 1], boxes[c, 2], boxes[c, 3] = x0, y0, x1, y1
-    reach = (math.sqrt(limit) + slack) ** 2
-    box = 0
-    for i in range(stroke.shape[0]):
-        while _to_box(stroke[i, 0], stroke[i, 1], boxes[box, 0], boxes[box, 1], boxes[box, 2], boxes[box, 3]) > reach:
-            box += 1
-            if i == 0 or box == CHUNKS:
+    run = 0
+    for i in range(stroke.shape[0] if runs else 0):
+        while _to_box(stroke[i, 0], stroke[i, 1], boxes[run, 0], boxes[run, 1], boxes[run, 2], boxes[run, 3]) > reach:
+            run += 1
+            if i == 0 or run == runs:
                 return False
+    # Segment j is in run c while j < (c + 1) * last // runs (its two frames both are).
+    segment, run = 0, 0
+    for i in range(stroke.shape[0]):
+        while _to_segment_box(stroke[i, 0], stroke[i, 1], pixels, segment) > reach:
+            if i == 0:
+                return False
+            if runs and _to_box(stroke[i, 0], stroke[i, 1], boxes[run, 0], boxes[run, 1], boxes[run, 2],
+                                boxes[run, 3]) > reach:
+                segment = (run + 1) * last // runs  # none of the run's segments is in reach
+            else:
+                segment += 1
+            if segment >= last:
+                return False
+            while runs and segment >= (run + 1) * last // runs:
+                run += 1
     return True
+
+
+@njit(cache=True)
+def _to_segment_box(px, py, pixels, j):
+    """Squared distance from ``(px, py)`` to the box of the segment from ``pixels[j]`` to ``pixels[j + 1]``
+    (the point itself for a path of one point)."""
+    k = min(j + 1, pixels.shape[0] - 1)
+    ax, ay, bx, by = pixels[j, 0], pixels[j, 1], pixels[k, 0], pixels[k, 1]
+    return _to_box(px, py, min(ax, bx), min(ay, by), max(ax, bx), max(ay, by))
 
 
 @njit(cache=True)

@@ -263,7 +263,7 @@ def _scratch(points, n):
     """Buffers for evaluating candidates of ``points`` against a stroke of ``n`` points, one at a time:
     canvas points, their arc lengths, path_within's boxes, the curve, Fréchet's two rows."""
     length = points.shape[1]
-    return (np.empty((length, 2)), np.empty(length), np.empty((CHUNKS, 4)), np.empty((n, 2)), np.empty((2, n)))
+    return np.empty((length, 2)), np.empty(length), np.empty((CHUNKS, 4)), np.empty((n, 2)), np.empty((2, n))
 
 
 @njit(parallel=True, cache=True)
