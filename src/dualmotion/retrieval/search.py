@@ -67,10 +67,11 @@ def search(points, features, leaf_features, leaf_start, original, project, query
     (:mod:`dualmotion.retrieval.candidates`); ``stroke (n, 2)`` is resampled;
     ``partial`` matches the stroke to the best prefix of each candidate.
 
-    The first round runs on one core; the bounds and the other rounds on as many as their work,
-    known only once the first round has set the limit, is worth (:func:`~dualmotion.retrieval.threads.cores_for`).
+    Each step runs on as many cores as its work is worth (:func:`~dualmotion.retrieval.threads.cores_for`):
+    the leaves' bounds by their number, the windows' bounds and the other rounds by what is left
+    once the first round has set the limit.
     """
-    with cores_for(0):
+    with cores_for(len(leaf_features) * BOUND_NS):  # the leaves' bounds (the first round goes one by one)
         how, found, leaf_bound, first = _first(points, features, leaf_features, leaf_start, original, project,
                                                query, stroke, k, partial)
     upper, best, best_window = found[1], found[2], found[3]
