@@ -17,7 +17,8 @@ Before a candidate's curve is made, its projected points bound it once more
 candidate with the stroke at the same pace: that
 coupling's longest leash is an upper bound, so the k-th smallest of them
 lowers the limit before the exact distances; each recurrence then computes
-only cells within the limit and gives up once a row exceeds it.
+only cells within the limit (or the candidate's own upper bound, if lower)
+and gives up once a row exceeds it.
 
 A window is dropped only when its distance provably exceeds the final k-th
 distance, so the result equals sorting every window's distance.
@@ -48,10 +49,11 @@ SORTED = 4096
 SERIAL = 128
 ROUND = 256
 # Serial cost of bounding one window (its first point, last point and box through the camera: ten
-# projections, about 90 ns) and of evaluating one (its points through the camera and path_within, about
-# 1 us), for choosing how many cores each step of a search uses.
+# projections, about 90 ns) and of evaluating one (its points through the camera and path_within,
+# and for one in ten its curve and distance: about 1 us), for choosing how many cores each step of a
+# search uses.
 BOUND_NS = 90.0
-CANDIDATE_NS = 1500.0
+CANDIDATE_NS = 1000.0
 # A parallel loop's candidates go in runs of PART, each run with buffers of its own: allocating in
 # every iteration (as making an array of a row does) serialises the threads.
 PART = 16
