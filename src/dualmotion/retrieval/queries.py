@@ -192,24 +192,26 @@ def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, ca
     """The found windows' frames, each first turned by its yaw about the start, through ``matrix``
     in canvas pixels, those behind the eye left out."""
     points = candidates.points[candidates.row_of[found]]
-    flat = np.zeros((*points.shape[:2], 3))
-    flat[..., [0, 2] if points.shape[2] == 2 else [0, 1, 2]] = points
+    if points.shape[2] == 2:  # ground paths, on y = 0
+        points = np.stack([points[..., 0], np.zeros(points.shape[:2], points.dtype), points[..., 1]], axis=2)
+    points = points.astype(float)
     if yaws is not None:
-        turns = yaw_rotation(yaws).as_matrix()
-        flat = np.einsum("kij,ktj->kti", turns, flat)
-    pixels, w = np.empty((flat.size // 3, 2)), np.empty(flat.size // 3)
-    project_points(projection_query(matrix, camera), flat.reshape(-1, 3), pixels, w)
-    pixels, seen = pixels.reshape(*flat.shape[:2], 2), (w > 0).reshape(flat.shape[:2])
-    return [np.clip(p[s], -FAR_PIXELS, FAR_PIXELS) for p, s in zip(pixels, seen)]
+        points = np.einsum("kij,ktj->kti", yaw_rotation(yaws).as_matrix(), points)
+    pixels, w = np.empty((*points.shape[:2], 2)), np.empty(points.shape[:2])
+    project_points(projection_query(matrix, camera), points.reshape(-1, 3), pixels.reshape(-1, 2), w.reshape(-1))
+    # One clip for all (np.clip per polyline took most of a fast query's time outside the search).
+    np.minimum(np.maximum(pixels, -FAR_PIXELS, out=pixels), FAR_PIXELS, out=pixels)
+    return [p[s] for p, s in zip(pixels, w > 0)]
 
 
 def _matches(db, found, distances, polylines, placements, paths=None) -> list[Match]:
     paths = [None] * len(found) if paths is None else list(paths)
-    clips = [db.clips[int(db.window_clip[w])] for w in found.tolist()]
-    return [Match(db.window_ids[w], clip.id, clip.description, int(db.window_start[w]), int(db.window_frames[w]),
-                  float(d), polyline, placement, path)
-            for w, clip, d, polyline, placement, path in zip(found.tolist(), clips, distances.tolist(), polylines,
-                                                             placements, paths)]
+    windows = found.tolist()
+    clips = [db.clips[c] for c in db.window_clip[found].tolist()]
+    return [Match(db.window_ids[w], clip.id, clip.description, start, frames, d, polyline, placement, path)
+            for w, clip, start, frames, d, polyline, placement, path
+            in zip(windows, clips, db.window_start[found].tolist(), db.window_frames[found].tolist(),
+                   distances.tolist(), polylines, placements, paths)]
 
 
 def _check_k(k: int) -> None:
