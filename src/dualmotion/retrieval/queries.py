@@ -192,15 +192,14 @@ def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, ca
     """The found windows' frames, each first turned by its yaw about the start, through ``matrix``
     in canvas pixels, those behind the eye left out."""
     points = candidates.points[candidates.row_of[found]]
-    if points.shape[2] == 2:  # ground paths, on y = 0
-        points = np.stack([points[..., 0], np.zeros(points.shape[:2], points.dtype), points[..., 1]], axis=2)
-    points = points.astype(float)
+    flat = np.zeros((*points.shape[:2], 3))
+    flat[..., [0, 2] if points.shape[2] == 2 else [0, 1, 2]] = points
     if yaws is not None:
-        points = np.einsum("kij,ktj->kti", yaw_rotation(yaws).as_matrix(), points)
-    pixels, w = np.empty((*points.shape[:2], 2)), np.empty(points.shape[:2])
-    project_points(projection_query(matrix, camera), points.reshape(-1, 3), pixels.reshape(-1, 2), w.reshape(-1))
-    # One clip for all (np.clip per polyline took most of a fast query's time outside the search).
-    np.minimum(np.maximum(pixels, -FAR_PIXELS, out=pixels), FAR_PIXELS, out=pixels)
+        flat = np.einsum("kij,ktj->kti", yaw_rotation(yaws).as_matrix(), flat)
+    pixels, w = np.empty((*flat.shape[:2], 2)), np.empty(flat.shape[:2])
+    project_points(projection_query(matrix, camera), flat.reshape(-1, 3), pixels.reshape(-1, 2), w.reshape(-1))
+    # One clip for all: np.clip per polyline took most of a fast query's time outside the search.
+    np.clip(pixels, -FAR_PIXELS, FAR_PIXELS, out=pixels)
     return [p[s] for p, s in zip(pixels, w > 0)]
 
 
