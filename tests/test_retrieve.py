@@ -163,7 +163,8 @@ def test_bad_queries_say_what_is_wrong(db, call, error, message):
 
 
 def test_a_stroke_starting_beyond_the_world_is_refused(db):
-    far = Camera.look_at([10_005, 6, 7], [10_005, 0, 1.5], [0, 1, 0], 50, 1280, 800)
+    # The stroke starts at the canvas centre, on the target: z = 1.5 would print as 1 or 2 by rounding.
+    far = Camera.look_at([10_005, 6, 7], [10_005, 0, 1.2], [0, 1, 0], 50, 1280, 800)
     for space in ("screen", "ground"):
         with pytest.raises(StrokeError, match="x = 10005 m, z = 1 m on the ground, beyond the 10000 m"):
             query_global(db, [[640, 400], [700, 380], [760, 350]], far, space=space)
