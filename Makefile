@@ -1,6 +1,7 @@
 # DualMotion: `make run` starts the app, `make test` runs every test.
 # Both set up whatever is missing first (virtualenv, Python packages,
-# front-end packages, Chromium for the browser tests), quietly when done.
+# front-end packages, the compiled search engine, Chromium for the browser
+# tests), quietly when done.
 
 PYTHON ?= python3
 VENV   := .venv
@@ -11,7 +12,12 @@ NODE_STAMP := $(WEB)/node_modules/.installed
 
 .PHONY: setup run test bench test-compat chromium blender clean
 
+# The search engine compiled once per version of its kernels' source, with a progress bar,
+# so that no first stroke waits for it (src/dualmotion/server/warm_up.py); a quick check after.
+WARMED := $(BIN)/python -c 'import sys, dualmotion.kernel_cache as k; sys.exit(not k.warmed())'
+
 setup: $(STAMP) $(NODE_STAMP)
+	@$(WARMED) || $(BIN)/python -m dualmotion.server.warm_up
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
