@@ -99,9 +99,9 @@ def test_a_reference_is_kept_replaced_and_deleted_with_its_design(store):
     store.set_reference(d["id"], "a.bvh", b"\x1f\x8b first")
     store.set_reference(d["id"], "b.bvh", b"second")
     assert store.reference(d["id"]) == ("b.bvh", b"second")
-    assert store.get(d["id"]) == d  # not an undo step, no new revision
+    assert store.get(d["id"]) == {**d, "has_reference": True}  # not an undo step, no new revision
     store.delete_reference(d["id"])
-    assert store.reference(d["id"]) is None
+    assert store.reference(d["id"]) is None and not store.get(d["id"])["has_reference"]
     for call in (lambda: store.set_reference(99, "a.bvh", b"x"), lambda: store.reference(99),
                  lambda: store.delete_reference(99)):
         with pytest.raises(UnknownDesign, match="no design 99"):
@@ -118,7 +118,7 @@ def test_everything_survives_reopening_and_the_file_is_in_wal_mode(tmp_path):
     first.set_reference(d["id"], "walk.bvh", b"HIERARCHY")
     # No close: what a crash leaves behind must be enough.
     second = DesignStore.open(path)
-    assert second.get(d["id"]) == d
+    assert second.get(d["id"]) == {**d, "has_reference": True}
     assert second.redo(d["id"])["state"]["n"] == 2
     assert second.reference(d["id"]) == ("walk.bvh", b"HIERARCHY")
     with sqlite3.connect(path) as raw:

@@ -273,10 +273,11 @@ def test_a_design_keeps_its_reference_until_replaced_or_deleted(client, mocap):
     assert shown == client.post("/api/reference", files=bvh_upload(mocap)).json()
     assert client.get(url).json() == shown and shown["frames"] == 86
     # Not an edit of the design: its revision (the page's base for the next step) stays.
-    assert client.get(f"/api/designs/{d['id']}").json() == d
+    assert client.get(f"/api/designs/{d['id']}").json() == {**d, "has_reference": True}
     other = client.put(url, files=bvh_upload(mocap, "01_01.bvh.gz")).json()
     assert other["frames"] != shown["frames"] and client.get(url).json() == other
     assert client.delete(url).status_code == 204 and client.get(url).status_code == 404
+    assert not client.get(f"/api/designs/{d['id']}").json()["has_reference"]
     assert client.delete(url).status_code == 204  # deleting nothing is no error
 
 

@@ -1,4 +1,4 @@
-"""The design endpoints: list, create, step, camera, undo, redo, motion, export (BVH, glTF, BVH on
+"""The design endpoints: list, create, step, rename, camera, undo, redo, motion, export (BVH, glTF, BVH on
 another skeleton), reference.
 
 Each edit returns only after the store has committed it, so the page may
@@ -21,6 +21,7 @@ from dualmotion.database import Database
 from dualmotion.motion.profile import SkeletonProfile
 from dualmotion.retarget import retarget
 from dualmotion.server import models, sequence_routes
+from dualmotion.server.design_names import design_name
 from dualmotion.server.designs import DesignStore
 from dualmotion.server.display import display_response
 from dualmotion.server.engine_routes import (BVH_RESPONSE, GLB_RESPONSE, Db, bvh_download, check_windows,
@@ -49,7 +50,7 @@ def create_design(store: Store, body: models.NewDesign = models.NewDesign(), mod
     """A new, empty design (the body may be left out) in ``mode`` (query parameter, two-stage by default):
     its first state carries the mode, so a design kept before its first stroke, or undone back to
     it, reopens in the mode it was made in."""
-    return store.create(body.name or "Untitled design", models.DesignState(mode=mode).model_dump_json(by_alias=True))
+    return store.create(body.name, models.DesignState(mode=mode).model_dump_json(by_alias=True))
 
 
 @router.get("/{design_id}", response_model=models.Design)
@@ -66,7 +67,18 @@ def add_step(design_id: DesignId, body: models.NewStep, store: Store, db: Db) ->
     if body.state.sequence is not None:
         _check_sequence(db, body.state.sequence)
     return store.add_step(design_id, body.base_revision, body.label,
-                          body.state.model_dump_json(by_alias=True))
+                          body.state.model_dump_json(by_alias=True), _namer(db))
+
+
+def _namer(db: Database):
+    """What names a design the person has not named: its content (server/design_names.py)."""
+    return lambda state: design_name(db, state)
+
+
+@router.put("/{design_id}/name", response_model=models.Design)
+def rename(design_id: DesignId, body: models.Rename, store: Store) -> dict:
+    """Call the design ``name`` (not an undo step); from now on steps no longer name it from its content."""
+    return store.rename(design_id, body.name)
 
 
 def _check_sequence(db: Database, sequence: models.SequenceState) -> None:
@@ -92,13 +104,13 @@ def set_camera(design_id: DesignId, body: models.CameraUpdate, store: Store) -> 
 
 
 @router.post("/{design_id}/undo", response_model=models.Design)
-def undo(design_id: DesignId, store: Store) -> dict:
-    return store.undo(design_id)
+def undo(design_id: DesignId, store: Store, db: Db) -> dict:
+    return store.undo(design_id, _namer(db))
 
 
 @router.post("/{design_id}/redo", response_model=models.Design)
-def redo(design_id: DesignId, store: Store) -> dict:
-    return store.redo(design_id)
+def redo(design_id: DesignId, store: Store, db: Db) -> dict:
+    return store.redo(design_id, _namer(db))
 
 
 def _composed(store: DesignStore, db: Database, design_id: int) -> tuple[dict[str, Any], Composition, SkeletonProfile]:

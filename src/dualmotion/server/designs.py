@@ -1,6 +1,7 @@
 """Designs that are never lost: an embedded SQLite store with undo history.
 
-One row per design (name, times, revision, undo cursor, current camera),
+One row per design (name, times, revision, undo cursor, current camera, and
+whether the person named it or its content does),
 one row per undo step holding a snapshot of the design's state as JSON, and
 at most one reference motion per design (the uploaded file's bytes, shown
 beside the character; not part of the undo history).
@@ -24,7 +25,7 @@ import logging
 import os
 import sqlite3
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
@@ -34,10 +35,13 @@ from dualmotion.errors import DesignError
 
 log = logging.getLogger("dualmotion.server")
 
+# What names a design from its state (server/design_names.py); None: its name stays.
+Namer = Callable[[dict], str] | None
+
 # 'DMDS' in the SQLite header tells our file from any other SQLite file.
 APPLICATION_ID = 0x444D4453
-# 2: the reference motions table.
-SCHEMA_VERSION = 2
+# 2: the reference motions table. 3: designs.named (the person named it: no name from its content).
+SCHEMA_VERSION = 3
 # How long to wait for another writer (a second server on the same file) before giving up.
 BUSY_SECONDS = 5.0
 
@@ -51,7 +55,9 @@ CREATE TABLE IF NOT EXISTS designs (
     cursor INTEGER NOT NULL,
     camera_state TEXT NOT NULL,
     -- Increases with every edit of any design: orders the list when clocks tie.
-    touched INTEGER NOT NULL
+    touched INTEGER NOT NULL,
+    -- 1 once the person names the design; until then every step names it from its content.
+    named INTEGER NOT NULL DEFAULT 0
 );
 CREATE TABLE IF NOT EXISTS steps (
     design INTEGER NOT NULL REFERENCES designs(id) ON DELETE CASCADE,
@@ -70,6 +76,8 @@ CREATE TABLE IF NOT EXISTS reference_motions (
 """
 
 TOUCHED = "(SELECT coalesce(max(touched), 0) + 1 FROM designs)"
+# A design created without a name has this one until its first step names it.
+UNNAMED = "New design"
 
 
 class UnknownDesign(DesignError):
@@ -116,12 +124,28 @@ def _connect(path: Path) -> sqlite3.Connection:
         connection.execute("PRAGMA synchronous=FULL")
         connection.execute("PRAGMA foreign_keys=ON")
         connection.executescript(SCHEMA)
+        _add_named(connection)
         connection.execute(f"PRAGMA application_id={APPLICATION_ID}")
         connection.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
     except sqlite3.DatabaseError:
         connection.close()
         raise
     return connection
+
+
+def _add_named(connection: sqlite3.Connection) -> None:
+    """Give a store of schema 2 the ``named`` column: names the page made (``Sketch <time>``, or
+    the default) are content names from now on, any other is the person's. In one transaction, so
+    two servers opening the file at once add it once."""
+    connection.execute("BEGIN IMMEDIATE")
+    try:
+        if "named" not in {row[1] for row in connection.execute("PRAGMA table_info(designs)")}:
+            connection.execute("ALTER TABLE designs ADD COLUMN named INTEGER NOT NULL DEFAULT 0")
+            connection.execute("UPDATE designs SET named = 1 WHERE name NOT LIKE 'Sketch %' AND name != 'Untitled design'")
+        connection.execute("COMMIT")
+    except BaseException:
+        connection.execute("ROLLBACK")
+        raise
 
 
 def _move_aside(path: Path) -> Path:
@@ -194,13 +218,14 @@ class DesignStore:
         return [dict(zip(("id", "name", "created", "updated", "revision"), row)) for row in rows]
 
     def create(self, name: str, state: str) -> dict[str, Any]:
-        """A new design whose first step is ``state`` (JSON text)."""
+        """A new design whose first step is ``state`` (JSON text), called ``name`` (the person's), or
+        without one (``""``) named from its content by each step (:data:`UNNAMED` until the first)."""
         now = _now()
         camera = json.dumps(json.loads(state).get("camera_state", {}))
         with self._edit():
             cursor = self._db.execute(
-                "INSERT INTO designs (name, created, updated, revision, cursor, camera_state, touched) "
-                f"VALUES (?, ?, ?, 0, 0, ?, {TOUCHED})", (name, now, now, camera))
+                "INSERT INTO designs (name, created, updated, revision, cursor, camera_state, touched, named) "
+                f"VALUES (?, ?, ?, 0, 0, ?, {TOUCHED}, ?)", (name or UNNAMED, now, now, camera, int(bool(name))))
             design = cursor.lastrowid
             self._db.execute("INSERT INTO steps VALUES (?, 0, 'new design', ?, ?)", (design, now, state))
             return self._read(design)
@@ -209,8 +234,10 @@ class DesignStore:
         with self._lock:
             return self._read(design)
 
-    def add_step(self, design: int, base_revision: int, label: str, state: str) -> dict[str, Any]:
-        """Record ``state`` as a new undo step after the current one; the redo branch is dropped."""
+    def add_step(self, design: int, base_revision: int, label: str, state: str,
+                 name_of: Namer = None) -> dict[str, Any]:
+        """Record ``state`` as a new undo step after the current one; the redo branch is dropped.
+        A design the person has not named is named ``name_of(state)`` (as a dict), if given."""
         camera = json.dumps(json.loads(state).get("camera_state", {}))
         with self._edit():
             _, position = self._current(design, base_revision)
@@ -218,6 +245,15 @@ class DesignStore:
             self._db.execute("INSERT INTO steps VALUES (?, ?, ?, ?, ?)",
                              (design, position + 1, label, _now(), state))
             self._bump(design, cursor=position + 1, camera_state=camera)
+            self._name(design, name_of)
+            return self._read(design)
+
+    def rename(self, design: int, name: str) -> dict[str, Any]:
+        """Call the design ``name`` from now on (not an undo step); steps no longer name it."""
+        with self._edit():
+            self._current(design)
+            self._db.execute(f"UPDATE designs SET name = ?, named = 1, updated = ?, touched = {TOUCHED} WHERE id = ?",
+                             (name, _now(), design))
             return self._read(design)
 
     def set_camera(self, design: int, base_revision: int, camera_state: str) -> dict[str, Any]:
@@ -248,20 +284,32 @@ class DesignStore:
             self._current(design)
             self._db.execute("DELETE FROM reference_motions WHERE design = ?", (design,))
 
-    def undo(self, design: int) -> dict[str, Any]:
-        return self._move(design, -1)
+    def undo(self, design: int, name_of: Namer = None) -> dict[str, Any]:
+        """Go back one step (``name_of`` as for :meth:`add_step`)."""
+        return self._move(design, -1, name_of)
 
-    def redo(self, design: int) -> dict[str, Any]:
-        return self._move(design, +1)
+    def redo(self, design: int, name_of: Namer = None) -> dict[str, Any]:
+        return self._move(design, +1, name_of)
 
-    def _move(self, design: int, step: int) -> dict[str, Any]:
+    def _move(self, design: int, step: int, name_of: Namer) -> dict[str, Any]:
         with self._edit():
             revision, position = self._current(design)
             last = self._db.execute("SELECT max(position) FROM steps WHERE design = ?", (design,)).fetchone()[0]
             if not 0 <= position + step <= last:
                 raise NoSuchStep(f"design {design} has nothing to {'undo' if step < 0 else 'redo'}")
             self._bump(design, cursor=position + step)
+            self._name(design, name_of)
             return self._read(design)
+
+    def _name(self, design: int, name_of: Namer) -> None:
+        """Name the design from its current state, unless the person named it."""
+        if name_of is None:
+            return
+        named, state = self._db.execute(
+            "SELECT d.named, s.state FROM designs d JOIN steps s ON s.design = d.id AND s.position = d.cursor "
+            "WHERE d.id = ?", (design,)).fetchone()
+        if not named:
+            self._db.execute("UPDATE designs SET name = ? WHERE id = ?", (name_of(json.loads(state)), design))
 
     @contextmanager
     def _edit(self) -> Iterator[None]:
@@ -294,7 +342,8 @@ class DesignStore:
     def _read(self, design: int) -> dict[str, Any]:
         row = self._db.execute(
             "SELECT d.id, d.name, d.created, d.updated, d.revision, d.camera_state, s.state, "
-            "d.cursor > 0, d.cursor < (SELECT max(position) FROM steps WHERE design = d.id) "
+            "d.cursor > 0, d.cursor < (SELECT max(position) FROM steps WHERE design = d.id), "
+            "EXISTS (SELECT 1 FROM reference_motions WHERE design = d.id) "
             "FROM designs d JOIN steps s ON s.design = d.id AND s.position = d.cursor WHERE d.id = ?",
             (design,)).fetchone()
         if row is None:
@@ -302,4 +351,4 @@ class DesignStore:
         state = json.loads(row[6])
         state["camera_state"] = json.loads(row[5])
         return {"id": row[0], "name": row[1], "created": row[2], "updated": row[3], "revision": row[4],
-                "state": state, "can_undo": bool(row[7]), "can_redo": bool(row[8])}
+                "state": state, "can_undo": bool(row[7]), "can_redo": bool(row[8]), "has_reference": bool(row[9])}

@@ -14,7 +14,8 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, JsonValue, model_serializer, model_validator
+from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, JsonValue, StringConstraints, model_serializer,
+                      model_validator)
 
 from dualmotion.database import LIMBS
 from dualmotion.retrieval.queries import FAR_PIXELS
@@ -452,7 +453,12 @@ class ExtendQuery(StrokeQuery):
 
 
 class NewDesign(Strict):
+    # Empty: each step names the design from its content until it is renamed.
     name: Annotated[str, Field(max_length=200)] = ""
+
+
+class Rename(Strict):
+    name: Annotated[str, StringConstraints(strip_whitespace=True, min_length=1, max_length=200)]
 
 
 class NewStep(Strict):
@@ -478,6 +484,8 @@ class Design(DesignSummary):
     state: DesignState
     can_undo: bool
     can_redo: bool
+    # Whether GET /api/designs/{id}/reference has a motion to answer (else it answers 404).
+    has_reference: bool
 
 
 class Info(BaseModel):
