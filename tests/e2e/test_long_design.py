@@ -118,6 +118,8 @@ def test_tapping_a_segment_offers_other_motions_for_it_alone(session, server):
     click_canvas(page, s["sequence"]["path"][middle])
     s = wait_for(page, f"s.sequence.segment === {i} && s.shadows === 5")
     assert page.get_by_test_id(f"segment-{i}").get_attribute("aria-pressed") == "true"
+    # The caption says what the teal lines are.
+    assert page.get_by_test_id("candidate").inner_text().startswith(f"Teal: other motions for segment {i + 1}")
     for key in s["shadowWindows"]:
         other = json.loads(key)
         assert other[:i] == before[:i] and other[i] != before[i]

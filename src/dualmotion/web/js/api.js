@@ -107,6 +107,8 @@ export const uploadReference = (file) => post('/api/reference', fileForm(file));
 
 export const listDesigns = () => get('/api/designs');
 export const createDesign = (name, mode) => post(`/api/designs?mode=${mode}`, name ? { name } : {});
+// Named by the person from now on (until then the server names it from its content).
+export const renameDesign = (id, name) => request('PUT', `/api/designs/${id}/name`, { name });
 export const getDesign = (id) => get(`/api/designs/${id}`);
 export const addStep = (id, body) => post(`/api/designs/${id}/steps`, body);
 // keepalive: a camera saved as the page closes still arrives.

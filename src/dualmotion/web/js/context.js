@@ -1,16 +1,14 @@
 // What is being drawn: the context (the body's path, or a limb in the local
 // stage or in the one-stage view), what the design has recorded for it, and
-// the camera the server gets for it. The shadows and the stroke on show are
-// the current context's.
+// the camera the server gets for it.
 //
 //   const c = context(page);         // { kind: 'global' } | { kind: 'local', limb } | { kind: 'one-stage-limb', limb }
 //   const r = record(page, c);       // its stroke, camera and matches, or null
-//   syncShadows(page);               // show them
+//   const camera = contextCamera(page, c);
 
-import { cameraJson } from './scene.js';
 import { applyGlobalCamera } from './global_camera.js';
 import { localPose } from './local_camera.js';
-import { anchorPath } from './screen_path.js';
+import { cameraJson } from './scene.js';
 import { appliedKey } from './sequence.js';
 
 export const LIMB_NAMES = { head: 'head', left_hand: 'left hand', right_hand: 'right hand', left_foot: 'left foot', right_foot: 'right foot' };
@@ -35,9 +33,9 @@ export function chosenKey(page, c) {
 
 // A query's matches: windows, or sequences of segments.
 export const found = (result) => result.matches ?? result.sequences;
-const onGround = (c) => c.kind === 'global';
-// Global shadows stay on the ground as the camera moves, a limb's on its 3-D path (body frame or world).
-export const anchoring = (c) => ({ onGround: onGround(c), along3d: c.kind !== 'global' });
+// Global strokes and shadows stay on the ground as the camera moves, a limb's shadows on their
+// 3-D paths (body frame or world).
+export const anchoring = (c) => ({ onGround: c.kind === 'global', along3d: c.kind !== 'global' });
 
 /** The camera the server gets for a context: what the main view renders with right now. */
 export function contextCamera({ view, ui }, c) {
@@ -47,19 +45,4 @@ export function contextCamera({ view, ui }, c) {
   if (c.kind !== 'local') applyGlobalCamera(ui.globalCam, view.camera);
   const inverse = c.kind === 'local' ? localPose(ui.localCam).invert() : view.camera.matrixWorldInverse;
   return cameraJson(view.camera, inverse, view.size);
-}
-
-/** Show the current context's shadows and stroke (none before its first stroke). */
-export function syncShadows(page) {
-  const c = context(page);
-  const r = record(page, c);
-  page.ui.hovered = -1;
-  page.preview = null;
-  if (r) {
-    page.shadows.set(r.matches, r.camera, anchoring(c));
-    page.stroke = anchorPath(r.stroke, r.camera, { onGround: onGround(c) });
-  } else {
-    page.shadows.clear();
-    page.stroke = null;
-  }
 }

@@ -47,5 +47,6 @@ export function renderControls(root, ui) {
   write(get('interval-label'), 'textContent', String(ui.interval));
   write(get('interval').closest('label'), 'hidden', !ui.timeline);
   write(get('radius'), 'value', String(ui.radius));
+  write(get('radius-label'), 'textContent', `${ui.radius.toFixed(1)} m`);
   write(get('radius').closest('label'), 'hidden', ui.stage !== 'local');
 }

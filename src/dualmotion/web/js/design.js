@@ -10,13 +10,13 @@
 //   await design.step('Global stroke', state);
 //   design.saveCamera(cameraState);
 //   await design.undo();
+//   await design.rename('walk then wave');   // the server names it from its content until then
 //   const shown = await design.setReference(file, 'two-stage');  // its DisplayMotion, or null (error reported)
 
 import * as api from './api.js';
 
 const CAMERA_DELAY = 400; // ms after the last camera move
 const STORAGE_KEY = 'dualmotion.design';
-const NAME_TIME = { month: 'short', day: 'numeric', hour: '2-digit', minute: '2-digit' };
 
 export const emptyState = (mode = 'two-stage') => ({
   mode, stage: 'global', limb: 'left_hand', global: null, limbs: {}, sequence: null, camera_state: {},
@@ -131,9 +131,16 @@ export class DesignStore {
   }
 
   // Inside a queued task: the design the edit goes to, created on the first edit in the
-  // page's mode, so that the design's first state (before any step, and after undoing them all) has it.
+  // page's mode, so that the design's first state (before any step, and after undoing them all) has
+  // it; without a name, so the server names it from its content.
   async created(mode) {
-    if (!this.design) this.accept(await api.createDesign(`Sketch ${new Date().toLocaleString(undefined, NAME_TIME)}`, mode), 'created');
+    if (!this.design) this.accept(await api.createDesign('', mode), 'created');
+  }
+
+  /** Call the design `name` (not an undo step). */
+  rename(name) {
+    if (!this.design) return Promise.resolve(null);
+    return this.enqueue(async () => this.accept(await api.renameDesign(this.design.id, name), 'renamed'));
   }
 
   /** Save the view soon: `delay` ms after the last call (drags call this on every move). */

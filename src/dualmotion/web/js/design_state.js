@@ -7,14 +7,15 @@
 //   viewChanged(page, true);                // a switch of stage or limb: saved at once
 //   applyState(page, design.state, true);   // true: take its cameras, stage and limb too
 
-import { LIMB_NAMES, syncShadows } from './context.js';
 import { refreshMotion } from './character.js';
+import { LIMB_NAMES } from './context.js';
 import { emptyState, rememberDesign } from './design.js';
 import { defaultGlobalCamera, isGlobalCamera } from './global_camera.js';
 import { defaultLocalCamera, isLocalCamera } from './local_camera.js';
 import { track } from './page.js';
 import { refreshUi } from './panels.js';
 import { clearReference, restoreReference } from './reference_motion.js';
+import { syncShadows } from './shadow_layer.js';
 import { toast } from './toast.js';
 
 /** Show the new state at once and record it as an undo step. */
@@ -66,11 +67,11 @@ export function applyState(page, next, restoreView) {
   refreshMotion(page);
 }
 
-/** The DesignStore's news: a design created, opened, stepped, undone, redone or in conflict. */
+/** The DesignStore's news: a design created, opened, stepped, renamed, undone, redone or in conflict. */
 export function designChanged(page, d, why) {
   // A design just created holds the default state until its first step lands.
   rememberDesign(d.id, why === 'created' ? page.state.mode : d.state.mode);
-  if (why === 'open') restoreReference(page, d.id);
+  if (why === 'open') restoreReference(page, d);
   if (why === 'open' || why === 'conflict') applyState(page, d.state, true);
   else if (why === 'undo' || why === 'redo') {
     applyState(page, d.state, false);

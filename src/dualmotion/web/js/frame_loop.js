@@ -5,13 +5,11 @@
 //
 //   startFrameLoop(page);
 
-import { sequenceMotion } from './character.js';
-import { chosenKey, context, contextCamera } from './context.js';
+import { context } from './context.js';
 import { renderControls } from './control_panel.js';
 import { applyGlobalCamera } from './global_camera.js';
-import { followedPath } from './follow.js';
 import { applyLocalCamera } from './local_camera.js';
-import { comOnScreen, segmentMarks } from './sequence.js';
+import { drawOverlay } from './shadow_layer.js';
 
 export function startFrameLoop(page) {
   let lastTime = performance.now();
@@ -27,20 +25,16 @@ export function startFrameLoop(page) {
     const m = page.preview ?? page.motion;
     const f = player.frame;
     page.character?.setFrame(f);
-    if (state.stage === 'local' && m) applyLocalCamera(ui.localCam, view.camera, m.com[f], m.heading[f]);
+    const local = state.stage === 'local' && m;
+    if (local) applyLocalCamera(ui.localCam, view.camera, m.com[f], m.heading[f]);
     else applyGlobalCamera(ui.globalCam, view.camera);
+    page.timeline.fade(view.camera.position, local ? ui.localCam.distance : null);
     page.limbPath.update(f);
     page.reference.update(dt, player.playing);
     view.render();
     if (page.reference.motion) view.renderInset(page.reference.rect(page.canvas), page.reference.camera);
+    drawOverlay(page);
     const c = context(page);
-    const camera = contextCamera(page, c);
-    const sequence = c.kind === 'global' && !page.preview ? sequenceMotion(page) : null;
-    page.overlay.draw(view.size, view.renderer.getPixelRatio(), camera, {
-      shadows: page.shadows, chosen: page.session ? null : chosenKey(page, c), hovered: ui.hovered, live: page.session?.points, stroke: page.stroke,
-      walked: followedPath(page, camera),
-      marks: sequence && segmentMarks(state.sequence.segments, comOnScreen(sequence, camera), state.sequence.segment),
-    });
     page.segmentBar.render(c.kind === 'global' ? state.sequence?.segments ?? null : null, state.sequence?.segment ?? null, f);
     renderControls(controls, {
       playing: player.playing, frame: f, frames: player.frames, timeline: ui.timeline,

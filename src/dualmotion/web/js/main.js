@@ -3,9 +3,11 @@
 // page holds is one object (page.js) that those modules take; what each
 // concept does lives in its own module:
 //
-//   context.js         what is being drawn (stage, limb) and its shadows
+//   context.js         what is being drawn (stage, limb), its record and camera
+//   shadow_layer.js    the 2-D layer: the context's stroke and shadows
 //   strokes.js         a stroke: partial queries while drawn, the best match applied
 //   queries.js         which query a stroke asks
+//   search_status.js   "Searching…", "Starting the search engine…" beside the stroke
 //   choices.js         taking another shadow, a sequence's segment, hover previews
 //   character.js       the character on show: motion, preview or rest pose
 //   design_state.js    undo steps, the saved view, a state from the server shown
@@ -21,7 +23,7 @@
 //   test_hook.js       window.dualmotion.state() for tests
 
 import * as api from './api.js';
-import { cameraGestures } from './camera_gestures.js';
+import { cameraGestures, resetView } from './camera_gestures.js';
 import { motionCache, showCharacter } from './character.js';
 import { hover, selectSegment, tap } from './choices.js';
 import { bindControls } from './control_panel.js';
@@ -42,6 +44,7 @@ import { closeReference, loadReference } from './reference_motion.js';
 import { ReferenceView } from './reference_view.js';
 import { bindSaveDialog } from './save_dialog.js';
 import { createScene } from './scene.js';
+import { SearchStatus } from './search_status.js';
 import { SegmentBar } from './segment_bar.js';
 import { bindSetting } from './settings.js';
 import { Shadows } from './shadows.js';
@@ -66,6 +69,7 @@ const page = createPage({
   limbPath: new LimbPath(view.scene),
   reference: new ReferenceView(view.scene, $('reference')),
   segmentBar: new SegmentBar($('segments'), (i) => reporting(selectSegment)(page, i)),
+  search: new SearchStatus($('searching')),
 });
 page.design = new DesignStore({
   changed: (d, why) => designChanged(page, d, why),
@@ -90,6 +94,7 @@ bindToolbar(document, {
   stage: (stage) => setStage(page, stage),
   limb: (limb) => setLimb(page, limb),
   togglePlay: () => player.toggle(),
+  resetView: () => resetView(page),
 });
 
 bindControls(document.querySelector('.controls'), {
@@ -109,6 +114,7 @@ bindLoadDialog($('load-dialog'), {
   openDesign: reporting((id) => design.open(id)),
   newDesign: reporting((mode) => newDesign(page, mode)),
   reference: reporting((file) => loadReference(page, file)),
+  rename: reporting((id, name) => (String(id) === String(design.id) ? design.rename(name) : api.renameDesign(id, name))),
 });
 
 $('reference-close').addEventListener('click', () => closeReference(page));
@@ -135,7 +141,7 @@ async function start() {
   const asked = requestedDesign();
   const mode = asked.mode === 'one-stage' ? 'one-stage' : 'two-stage';
   applyState(page, emptyState(mode), true);
-  track(page, api.info()).then((i) => { page.fps = i.fps; page.windowSeconds = i.window_length / i.fps; refreshUi(page); }, toastError);
+  track(page, page.search.watchReady(api.info)).then((i) => { page.fps = i.fps; page.windowSeconds = i.window_length / i.fps; refreshUi(page); }, toastError);
   track(page, api.restPose()).then((m) => { page.rest = withGlb(m, () => track(page, api.restPoseGlb())); showCharacter(page); }, toastError);
   if (asked.id && !(await design.open(asked.id))) newDesign(page, mode);
   if (!asked.id) rememberDesign(null, mode);

@@ -4,7 +4,7 @@
 // cameras, timeline), saved as the design's camera_state; the motions on
 // show; the stroke being drawn; and the parts of the view main.js made.
 //
-//   const page = createPage({ canvas, view, overlay, player, shadows, timeline, limbPath, reference, segmentBar });
+//   const page = createPage({ canvas, view, overlay, player, shadows, timeline, limbPath, reference, segmentBar, search });
 //   track(page, api.info());   // counted in page.pending until it settles
 //   $('status').textContent = '…';
 

@@ -1,6 +1,8 @@
 // The page's words and buttons, written from its state: the tool and stage
-// panels, the hint over the view, the caption naming a shadow and the status
-// line. Called whenever something they show may have changed.
+// panels, the hint over the view, the caption naming a shadow (or saying
+// what the teal lines are while a segment's alternatives show) and the
+// status line (the design's name, whole in its tooltip; whether it is saved;
+// the stage). Called whenever something they show may have changed.
 //
 //   refreshUi(page);
 
@@ -31,17 +33,32 @@ export function refreshUi(page) {
     target: state.mode === 'one-stage' ? ui.target : state.limb,
     canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
     canSave: !!design.id && !!(state.global || state.sequence), canLocal: !!page.motion, overShadow: ui.hovered >= 0,
+    grafted: Object.keys((state.sequence ? state.sequence.limbs : state.limbs) ?? {}),
   });
   showWords(page);
   const hint = $('hint');
   hint.textContent = hintText(page);
   hint.hidden = !hint.textContent;
   const caption = $('candidate');
-  caption.textContent = page.session ? '' : [candidateText(page.shadows.matches, ui.hovered, chosenKey(page, c), page.fps,
-    state.sequence?.segment ?? null), ui.hovered < 0 ? followNote(page) : ''].filter(Boolean).join(' · ');
+  caption.textContent = page.session ? '' : captionText(page, c);
   caption.hidden = !caption.textContent;
   renderFollow(page);
   const where = c.kind === 'global' ? 'Global stage' : c.kind === 'local' ? `Local stage · ${LIMB_NAMES[c.limb]}` : `One-stage · ${LIMB_NAMES[c.limb]}`;
   const saved = !design.id ? 'not saved yet' : ui.saving ? 'saving…' : 'saved';
-  $('status').textContent = `${design.design?.name ?? 'New design'} · ${saved} · ${where}`;
+  const name = $('design-name');
+  name.textContent = design.design?.name ?? 'New design';
+  name.title = name.textContent;
+  $('save-state').textContent = `${saved} · ${where}`;
+}
+
+/** The shadow hovered or chosen, how far Follow bent it; while other motions for a segment show,
+ * what those teal lines are. */
+function captionText(page, c) {
+  const { state, ui, shadows } = page;
+  const segment = state.sequence?.segment ?? null;
+  const text = [candidateText(shadows.matches, ui.hovered, chosenKey(page, c), page.fps, segment),
+    ui.hovered < 0 ? followNote(page) : ''].filter(Boolean).join(' · ');
+  if (segment === null || c.kind !== 'global' || ui.hovered >= 0 || !shadows.count) return text;
+  const teal = `Teal: other motions for segment ${segment + 1}, the rest kept; tap one to take it`;
+  return text ? `${teal} · ${text}` : teal;
 }

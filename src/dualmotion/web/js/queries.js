@@ -5,7 +5,8 @@
 // drawn on from the character's last position by sequences going on from
 // there. Each query carries the stroke's times and the stage's action words
 // as the page's controls ask (pace_controls.js). Each answer's time (the
-// engine's and the page's wait) is kept for the test hook.
+// engine's and the page's wait) is kept for the test hook, and a slow one is
+// said beside the stroke.
 //
 //   const result = await query(page, context(page), points, times, camera, partial, signal, extending);
 //   const result = await timed(page, 'segment', false, api.querySegment({...}));
@@ -40,10 +41,11 @@ export function query(page, c, points, times, camera, partial, signal, extending
 /** How long a timed stroke's motion lasts (seconds: its times scaled), 0 untimed. */
 const lasts = ({ times, time_scale: scale }) => (times ? (times[times.length - 1] - times[0]) * scale : 0);
 
-/** Keep how long a query took, on the server and for the page, for the test hook. */
+/** Keep how long a query took, on the server and for the page, for the test hook; while it is on
+ * its way, the page says so when it is slow (search_status.js). */
 export function timed(page, kind, partial, request) {
   const start = performance.now();
-  return request.then((result) => {
+  return page.search.track(request).then((result) => {
     page.queryTimes.push({ kind, partial, server: result.elapsed_ms, total: performance.now() - start });
     if (page.queryTimes.length > QUERY_TIMES) page.queryTimes.shift();
     return result;

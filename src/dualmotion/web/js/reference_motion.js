@@ -3,7 +3,7 @@
 // closed. A newer load, close or design wins over an answer still on its way.
 //
 //   await loadReference(page, file);
-//   restoreReference(page, designId);
+//   restoreReference(page, design);   // a design just opened (asks only if it has one)
 //   closeReference(page);
 
 import * as api from './api.js';
@@ -31,14 +31,13 @@ export async function loadReference(page, file) {
   toast(`Reference: ${file.name}`);
 }
 
-export function restoreReference(page, id) {
+export function restoreReference(page, design) {
   clearReference(page);
+  if (!design.has_reference) return; // asking would only get a 404, an error in the console
   const token = referenceToken;
-  track(page, api.getReference(id)).then((m) => {
+  track(page, api.getReference(design.id)).then((m) => {
     if (token === referenceToken) page.reference.load(m, besideCharacter(page));
-  }, (e) => {
-    if (e.status !== 404) toastError(e); // 404: the design has no reference
-  });
+  }, toastError);
 }
 
 export function closeReference(page) {

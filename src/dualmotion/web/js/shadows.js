@@ -3,6 +3,7 @@
 // screen space from the polylines the server returns in the stroke's own
 // pixels, so they line up with the stroke by construction; under another
 // camera, from where they lie (the ground, or a limb's body-frame path).
+// Each ends in its rank's number, moved aside where another covers it.
 //
 //   const shadows = new Shadows();
 //   shadows.set(matches, cameraJson, { onGround: true });  // or along3d: each match's 3-D path
@@ -10,10 +11,12 @@
 //   const i = shadows.hit([x, y]);            // -1 when nothing is near
 //   shadows.draw(ctx, { chosen: 'clip@40', hovered: i });  // chosen: the applied match's matchKey
 
+import { spreadMarkers } from './end_markers.js';
 import { anchorPath, distanceToPath, pathOnScreen } from './screen_path.js';
 import { matchKey } from './sequence.js';
 
 const HIT_TOLERANCE = 16; // CSS pixels: generous for fingers
+const MARKER_RADIUS = 9;
 const COLOR = [15, 118, 110]; // teal, apart from the ink of the stroke and the blue UI
 const CHOSEN = [217, 72, 15];
 
@@ -24,6 +27,7 @@ export class Shadows {
     this.matches = [];
     this.paths = [];
     this.screen = [];
+    this.markers = []; // where each shadow's number was drawn last (CSS pixels), or null
   }
 
   get count() {
@@ -64,30 +68,49 @@ export class Shadows {
     ctx.save();
     ctx.lineCap = 'round';
     ctx.lineJoin = 'round';
+    const styles = this.screen.map((points, i) => {
+      const isChosen = matchKey(this.matches[i]) === chosen;
+      return { color: isChosen ? CHOSEN : COLOR, strength: 1 - i * 0.16, dash: isChosen ? [12, 5] : [9, 7] };
+    });
     // Weakest first so the best lies on top.
     for (let i = this.screen.length - 1; i >= 0; i--) {
       const points = this.screen[i];
       if (!points || points.length < 2) continue;
-      const isChosen = matchKey(this.matches[i]) === chosen;
-      const strength = 1 - i * 0.16;
+      const { color, strength, dash } = styles[i];
       ctx.lineWidth = (i === 0 ? 4 : 2.75) + (i === hovered ? 2 : 0);
-      ctx.strokeStyle = rgba(isChosen ? CHOSEN : COLOR, i === hovered ? 1 : strength);
-      ctx.setLineDash(isChosen ? [12, 5] : [9, 7]);
+      ctx.strokeStyle = rgba(color, i === hovered ? 1 : strength);
+      ctx.setLineDash(dash);
       ctx.beginPath();
       ctx.moveTo(points[0][0], points[0][1]);
       for (const [x, y] of points.slice(1)) ctx.lineTo(x, y);
       ctx.stroke();
-      const [x, y] = points[points.length - 1];
-      ctx.setLineDash([]);
-      ctx.fillStyle = rgba(isChosen ? CHOSEN : COLOR, Math.max(strength, 0.6));
+    }
+    // The numbers over every line, each where it can be read (end_markers.js), a thin lead to its end.
+    this.markers = spreadMarkers(this.screen.map((p) => (p && p.length > 1 ? p[p.length - 1] : null)), MARKER_RADIUS);
+    ctx.setLineDash([]);
+    for (let i = this.screen.length - 1; i >= 0; i--) {
+      const spot = this.markers[i];
+      if (!spot) continue;
+      const { color, strength } = styles[i];
+      const [ex, ey] = this.screen[i][this.screen[i].length - 1];
+      const fill = rgba(color, Math.max(strength, 0.6));
+      if (spot[0] !== ex || spot[1] !== ey) {
+        ctx.lineWidth = 1.5;
+        ctx.strokeStyle = fill;
+        ctx.beginPath();
+        ctx.moveTo(ex, ey);
+        ctx.lineTo(spot[0], spot[1]);
+        ctx.stroke();
+      }
+      ctx.fillStyle = fill;
       ctx.beginPath();
-      ctx.arc(x, y, 9, 0, 2 * Math.PI);
+      ctx.arc(spot[0], spot[1], MARKER_RADIUS, 0, 2 * Math.PI);
       ctx.fill();
       ctx.fillStyle = '#fff';
       ctx.font = '600 11px system-ui, sans-serif';
       ctx.textAlign = 'center';
       ctx.textBaseline = 'middle';
-      ctx.fillText(String(i + 1), x, y + 0.5);
+      ctx.fillText(String(i + 1), spot[0], spot[1] + 0.5);
     }
     ctx.restore();
   }

@@ -98,6 +98,19 @@ export class SkeletonView {
     this.jointMesh.instanceMatrix.needsUpdate = true;
   }
 
+  /** Draw it at `opacity` (a transparent view only; 0 hides it). */
+  setOpacity(opacity) {
+    this.boneMesh.material.opacity = opacity;
+    this.jointMesh.material.opacity = opacity;
+    this.object.visible = opacity > 0;
+  }
+
+  /** Distance from `point` (world, metres) to the nearest joint drawn on the current frame. */
+  distanceTo(point) {
+    const pose = this.motion.positions[this.frame];
+    return Math.min(...this.joints.map((j) => distance(pose[j], point)));
+  }
+
   dispose() {
     this.object.removeFromParent();
     this.boneMesh.material.dispose();

@@ -6,8 +6,8 @@
 //   setLimb(page, 'left_hand');   // 'body' for the path
 
 import { showCharacter } from './character.js';
-import { syncShadows } from './context.js';
 import { viewChanged } from './design_state.js';
+import { syncShadows } from './shadow_layer.js';
 import { toast } from './toast.js';
 
 export function setStage(page, stage) {

@@ -7,7 +7,7 @@
 //
 //   new StrokeInput(canvas, { ...strokeHandlers(page), ... });
 
-import { LIMB_NAMES, anchoring, context, contextCamera, found, syncShadows } from './context.js';
+import { LIMB_NAMES, anchoring, context, contextCamera, found } from './context.js';
 import { commit } from './design_state.js';
 import { extendedStroke, followFor } from './follow.js';
 import { LiveQuery } from './live_query.js';
@@ -16,7 +16,9 @@ import { track } from './page.js';
 import { strokeTimes } from './pace_controls.js';
 import { query } from './queries.js';
 import { refreshUi } from './panels.js';
+import { anchorPath } from './screen_path.js';
 import { comOnScreen, designSegments, startsAtEnd } from './sequence.js';
+import { syncShadows } from './shadow_layer.js';
 import { toast, toastError } from './toast.js';
 
 /** The StrokeInput callbacks for drawing. */
@@ -85,6 +87,8 @@ async function endStroke(page, points) {
   const s = page.session;
   page.session = null;
   if (!s) return;
+  // The stroke stays on screen while its answer is on its way ("Searching…" beside it when slow).
+  page.stroke = anchorPath(points, s.camera, { onGround: anchoring(s.context).onGround });
   let result;
   try {
     result = await s.live.finish(points);
@@ -116,6 +120,8 @@ async function endStroke(page, points) {
     const sequence = { ...sequenceWith(state, best.segments), ...path, camera: s.camera, matches, segment: null };
     page.state = { ...state, global: null, limbs: {}, sequence, follow: followFor(state) };
     commit(page, s.extending ? 'Extend the path' : 'Path stroke');
+    const kept = Object.keys(sequence.limbs);
+    if (kept.length) toast(`Kept the ${kept.map((l) => LIMB_NAMES[l]).join(' and ')} on the new path.`);
     return;
   }
   const entry = { window: best.window, stroke: points, ...times, camera: s.camera, matches };

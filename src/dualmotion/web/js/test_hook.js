@@ -1,9 +1,11 @@
 // For tests and debugging, `window.dualmotion.state()` returns a read-only
-// snapshot: stage, mode, limb, design id, shadows (count and on-screen
-// polylines), chosen windows, which character is drawn (rest, motion or
-// preview), frame, reference frames, whether it follows the stroke (and the
-// path it walks and the stroke, on screen), the caption, pending requests and
-// unsaved view changes (0 once every edit is acknowledged). Nothing else reads it.
+// snapshot: stage, mode, limb, design id and name, shadows (count, on-screen
+// polylines and where their numbers stand), chosen windows, which character
+// is drawn (rest, motion or preview), frame, timeline ghosts, reference
+// frames, whether it follows the stroke (and the path it walks and the
+// stroke, on screen), the caption, what the search status says, pending
+// requests and unsaved view changes (0 once every edit is acknowledged).
+// Nothing else reads it.
 //
 //   installTestHook(page);
 
@@ -23,11 +25,11 @@ function snapshot(page) {
   const c = context(page);
   return structuredClone({
     mode: state.mode, stage: state.stage, limb: state.limb, target: ui.target, tool: ui.tool,
-    context: c.kind, design: design.id, revision: design.design?.revision ?? null,
+    context: c.kind, design: design.id, designName: design.design?.name ?? null, revision: design.design?.revision ?? null,
     canUndo: !!design.design?.can_undo, canRedo: !!design.design?.can_redo,
     shadows: shadows.count, shadowWindows: shadows.matches.map(matchKey),
     shadowKind: !shadows.count ? null : shadows.matches[0].segments ? 'sequence' : 'window',
-    shadowPaths: shadows.screen, hovered: ui.hovered, limbPath: page.limbPath.onScreen(contextCamera(page, c)),
+    shadowPaths: shadows.screen, shadowMarkers: shadows.markers, hovered: ui.hovered, limbPath: page.limbPath.onScreen(contextCamera(page, c)),
     previewing: preview && character?.motion === preview ? shadows.matches[ui.hovered]?.window ?? null : null,
     sequence: !state.sequence ? null : {
       segments: state.sequence.segments, segment: state.sequence.segment, junctions: junctionFrames(state.sequence.segments),
@@ -46,6 +48,7 @@ function snapshot(page) {
     character: !character ? null : character.motion === page.rest ? 'rest' : character.motion === preview ? 'preview' : 'motion',
     mannequin: !!character?.showingMannequin,
     timelineGhosts: timeline.count, timelineJunctions: timeline.junctionCount, reference: reference.motion ? reference.motion.frames : 0,
+    search: page.search.message(),
     pending: page.pending + design.busy + (design.cameraState ? 1 : 0), drawing: !!page.session, hint: $('hint').hidden ? '' : $('hint').textContent,
     camera: contextCamera(page, c), canvas: { width: page.view.size.width, height: page.view.size.height },
   });

@@ -1,6 +1,7 @@
 // Readable messages over the view: errors stay until dismissed or replaced
-// by a few newer ones, information fades by itself. Nothing fails silently:
-// every caught error of the page ends here.
+// by a few newer ones, information fades by itself. The same message again
+// while it shows collapses into it ("Undone ×3") and shows for longer.
+// Nothing fails silently: every caught error of the page ends here.
 //
 //   toast('Saved');
 //   toastError(error);   // an Error (its message) or a string
@@ -17,14 +18,22 @@ export function initToasts(element) {
 }
 
 function show(message, kind, ms) {
-  const item = document.createElement('div');
-  item.className = `toast ${kind}`;
-  item.dataset.testid = `toast-${kind}`;
-  item.textContent = message;
-  item.addEventListener('click', () => item.remove());
-  container.append(item);
+  const same = [...container.children].find((t) => t.dataset.message === message && t.dataset.kind === kind);
+  const item = same ?? document.createElement('div');
+  if (same) {
+    clearTimeout(Number(same.dataset.timer));
+    same.dataset.count = String(Number(same.dataset.count) + 1);
+    same.textContent = `${message} ×${same.dataset.count}`;
+  } else {
+    item.className = `toast ${kind}`;
+    item.dataset.testid = `toast-${kind}`;
+    Object.assign(item.dataset, { message, kind, count: '1' });
+    item.textContent = message;
+    item.addEventListener('click', () => item.remove());
+  }
+  container.append(item); // the newest last, a repeated one too
   while (container.children.length > MAX_TOASTS) container.firstElementChild.remove();
-  setTimeout(() => item.remove(), ms);
+  item.dataset.timer = String(setTimeout(() => item.remove(), ms));
 }
 
 export const toast = (message) => show(message, 'info', INFO_MS);

@@ -1,10 +1,11 @@
-// The tool panel (undo, redo, load, save as BVH or glTF, draw, select, pan, zoom) and the
-// stage panel (global / local, and the limb), with their keyboard shortcuts.
-// Buttons only call `actions`; `renderToolbar` shows the state it is given.
+// The tool panel (undo, redo, load, save as BVH or glTF, draw, select, pan, zoom), the
+// stage panel (global / local, and the limb: a limb with a graft of its own is marked) and
+// Reset view, with their keyboard shortcuts. Buttons only call `actions`; `renderToolbar`
+// shows the state it is given.
 //
-//   bindToolbar(document, { undo, redo, load, save, saveGlb, tool, stage, limb, togglePlay });
+//   bindToolbar(document, { undo, redo, load, save, saveGlb, tool, stage, limb, togglePlay, resetView });
 //   renderToolbar(document, { tool: 'draw', stage: 'global', target: 'body', mode: 'two-stage',
-//                             canUndo: true, canRedo: false, canSave: true, canLocal: true });
+//                             canUndo: true, canRedo: false, canSave: true, canLocal: true, grafted: ['left_hand'] });
 
 const LIMB_KEYS = { 1: 'head', 2: 'left_hand', 3: 'right_hand', 4: 'left_foot', 5: 'right_foot' };
 const TOOL_KEYS = { d: 'draw', s: 'select', p: 'pan', z: 'zoom' };
@@ -35,6 +36,7 @@ function shortcut(e, actions) {
   else if (command) return;
   else if (key === 'g') run = () => actions.stage('global');
   else if (key === 'l') run = () => actions.stage('local');
+  else if (key === 'r') run = actions.resetView;
   else if (TOOL_KEYS[key]) run = () => actions.tool(TOOL_KEYS[key]);
   else if (LIMB_KEYS[key]) run = () => actions.limb(LIMB_KEYS[key]);
   else if (key === ' ' && !['BUTTON', 'INPUT'].includes(e.target.tagName)) run = actions.togglePlay;
@@ -60,6 +62,11 @@ export function renderToolbar(root, ui) {
   const limbs = root.querySelector('[data-testid="limbs"]');
   limbs.hidden = ui.mode !== 'one-stage' && ui.stage !== 'local';
   root.querySelector('[data-limb="body"]').hidden = ui.mode !== 'one-stage';
-  for (const b of root.querySelectorAll('[data-limb]')) check(b, b.dataset.limb === ui.target);
+  for (const b of root.querySelectorAll('[data-limb]')) {
+    check(b, b.dataset.limb === ui.target);
+    const grafted = ui.grafted.includes(b.dataset.limb);
+    b.classList.toggle('grafted', grafted);
+    if (grafted) b.setAttribute('aria-description', 'has a motion of its own'); else b.removeAttribute('aria-description');
+  }
   root.querySelector('.stage-view').className = `stage-view tool-${ui.tool}${ui.overShadow ? ' over-shadow' : ''}`;
 }
