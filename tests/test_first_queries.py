@@ -1,13 +1,14 @@
 """A new user's first strokes: after the set-up step, the first query of every kind answers at once.
 
 On a fresh kernel cache folder, the set-up step ``make setup`` runs
-(``python -m dualmotion.server.warm_up``) compiles the search engine. A
-``dualmotion serve`` started afterwards loads it in a few seconds, while the
-page says "Starting the search engine…" (``/api/info`` not ``ready``); then
-it answers the first query of each kind within 3 s (compiling one kind took
-15-30 s, all of them about 100 s, on two cores) and compiles nothing: the
-cache folder is as the set-up step left it. ``pytest -s`` prints the set-up
-time, the time to ready and each first answer's.
+(``python -m dualmotion.server.warm_up``) compiles the search engine, with a
+progress bar. A ``dualmotion serve`` started afterwards loads it before it
+prints its address; then it answers the first query of each kind, as the page
+asks it (with the stroke's times), within 3 s (compiling one kind took 15-30 s,
+all of them about 100 s, on two cores), and composes the first design bent
+onto its stroke, compiling nothing: the cache folder is as the set-up step left
+it. ``pytest -s`` prints the set-up time, the time to the address and each
+first answer's.
 """
 
 from __future__ import annotations
@@ -56,6 +57,11 @@ def wave(limb: str) -> list:
     return LIMB_CAMERA.project(np.c_[side + 0.15 * np.sin(t), height + 0.2 * np.sin(2 * t), 0.2 + 0.1 * np.cos(t)])[0].tolist()
 
 
+def drawn(points: list) -> dict:
+    """A stroke as the page sends it: its points and when each was drawn (30 points a second)."""
+    return {"points": points, "times": (np.arange(len(points)) / 30).tolist()}
+
+
 def cache_files(folder: Path) -> dict:
     return {p.relative_to(folder): (p.stat().st_size, p.stat().st_mtime_ns) for p in folder.rglob("*") if p.is_file()}
 
@@ -69,6 +75,7 @@ def fresh_cache(tmp_path_factory) -> dict:
     done = subprocess.run([sys.executable, "-m", "dualmotion.server.warm_up"], env=env, capture_output=True,
                           text=True, timeout=1800)
     assert done.returncode == 0, done.stderr[-3000:]
+    assert "Compiling the search engine" in done.stderr  # the progress bar
     print(f"\nset-up step on a fresh kernel cache: {time.perf_counter() - start:.1f} s")
     (warmed,) = base.rglob(WARMED)
     return {"env": env, "folder": warmed.parent}
@@ -77,16 +84,13 @@ def fresh_cache(tmp_path_factory) -> dict:
 def test_after_the_setup_step_every_first_query_answers_within_three_seconds(fresh_cache, tmp_path):
     folder = fresh_cache["folder"]
     compiled = cache_files(folder)
+    started = time.perf_counter()
     serve = subprocess.Popen([sys.executable, "-m", "dualmotion.cli", "serve", "--port", "0", "--designs",
                               str(tmp_path / "designs.sqlite")], env=fresh_cache["env"], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     try:
         url = serve.stdout.readline().split()[-1]
-        started = time.perf_counter()
-        while not httpx.get(url + "api/info", timeout=60).json()["ready"]:
-            assert time.perf_counter() - started < 300, "the server never said it was ready"
-            time.sleep(0.2)
-        print(f"serve ready after {time.perf_counter() - started:.1f} s")
+        print(f"serve printed its address after {time.perf_counter() - started:.1f} s")
         times = {}
 
         def first(kind: str, path: str, body: dict) -> dict:
@@ -97,20 +101,22 @@ def test_after_the_setup_step_every_first_query_answers_within_three_seconds(fre
             return response.json()
 
         camera, limb_camera = CAMERA.to_json(), LIMB_CAMERA.to_json()
-        first("global while drawing", "api/query/global", {"points": walk()[:15], "camera": camera,
+        first("global while drawing", "api/query/global", {**drawn(walk()[:15]), "camera": camera,
                                                             "space": "ground", "partial": True})
-        body = first("global", "api/query/global", {"points": walk(), "camera": camera, "space": "ground"})
+        body = first("global", "api/query/global", {**drawn(walk()), "camera": camera, "space": "ground"})
         best = body["matches"][0]
         design = {"global": {"window": best["window"], "placement": best["placement"]}, "limbs": {}}
         for limb in ("head", "left_hand", "right_hand", "left_foot", "right_foot"):
             first(f"local {limb.replace('_', ' ')}", "api/query/local",
-                  {"limb": limb, "points": wave(limb), "camera": limb_camera, "design": design})
-        first("one-stage", "api/query/one-stage-limb", {"limb": "left_hand", "points": walk(), "camera": camera,
+                  {"limb": limb, **drawn(wave(limb)), "camera": limb_camera, "design": design})
+        first("one-stage", "api/query/one-stage-limb", {"limb": "left_hand", **drawn(walk()), "camera": camera,
                                                         "design": design})
-        sequences = first("sequence", "api/query/sequence", {"points": long_walk(), "camera": camera})["sequences"]
+        first("composed, following its stroke", "api/compose",
+              {**design, "follow": {"points": walk(), "camera": camera}})
+        sequences = first("sequence", "api/query/sequence", {**drawn(long_walk()), "camera": camera})["sequences"]
         assert len(sequences[0]["segments"]) >= 2
         first("limb over a sequence", "api/query/sequence",
-              {"points": wave("left_hand"), "camera": limb_camera, "limb": "left_hand",
+              {**drawn(wave("left_hand")), "camera": limb_camera, "limb": "left_hand",
                "design": {"segments": sequences[0]["segments"]}})
     finally:
         serve.terminate()

@@ -40,7 +40,7 @@ def test_info_describes_the_default_database(client, db):
     info = client.get("/api/info").json()
     assert info == {"clips": len(db.clips), "windows": db.n_windows, "frames": int(db.com.shape[0]),
                     "fps": db.fps, "window_length": db.window_length, "skeletons": len(db.skeletons),
-                    "limbs": ["head", "left_hand", "right_hand", "left_foot", "right_foot"], "ready": True}
+                    "limbs": ["head", "left_hand", "right_hand", "left_foot", "right_foot"]}
     assert info["windows"] > 1000 and info["window_length"] == 100
 
 

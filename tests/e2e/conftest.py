@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import httpx
@@ -70,9 +69,8 @@ class Server:
 
     def warm_up(self) -> None:
         """One query of each kind the page makes and one composition, so that compiling the
-        search kernels (when the set-up step has not) happens here, not inside a browser test's
-        wait; then until the server says it is ready, so no page starts on "Starting the search
-        engine…" unless a test asks for it."""
+        search kernels (first run after an install or a change) happens here, not inside a
+        browser test's wait."""
         # Camera.look_at([0, 6, 8], [0, 0, 0], [0, 1, 0], 50, 1280, 800), column-major.
         camera = {"view_projection": [1.3403, 0, 0, 0, 0, 1.7156, -0.6001, -0.6, 0, -1.2867, -0.8002, -0.8,
                                       0, 0, 9.802, 10], "width": 1280, "height": 800}
@@ -84,10 +82,6 @@ class Server:
                                                         **extra}, timeout=600).json()["matches"]
         window = found[0]["window"]
         self.post("api/compose", {"global": {"window": window}, "limbs": {"left_hand": window}}, timeout=600)
-        deadline = time.monotonic() + 600
-        while not self.get("api/info").json()["ready"]:
-            assert time.monotonic() < deadline, "the server never said it was ready"
-            time.sleep(0.2)
 
 
 @pytest.fixture(scope="session")

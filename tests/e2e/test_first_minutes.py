@@ -1,7 +1,7 @@
 """A new user's first minutes (issue 19): the page never waits silently, and its rough edges are gone.
 
-"Searching…" beside the stroke while an answer is held back on purpose, "Starting the search
-engine…" while the server says it is not ready, a switched-away limb's shadows gone at once,
+"Searching…" beside the stroke while an answer is held back on purpose, a switched-away limb's
+shadows gone at once, the timeline's ghosts faded near the local camera,
 the camera reset, designs named from what they hold and renamed, repeated toasts collapsed,
 no 404 when a design without a reference opens. Screenshots go to test-artifacts/.
 """
@@ -68,28 +68,6 @@ def test_searching_shows_beside_the_stroke_while_the_answer_is_held_back(browser
             pass
     s = wait_for(page, "s.chosen.global !== null && s.search === ''")
     assert label.is_hidden() and s["shadows"] == 5
-    close(page)
-
-
-def test_starting_the_search_engine_is_said_while_the_server_warms_up(browser, server, artifacts):
-    def not_ready(route):
-        info = route.fetch().json()
-        route.fulfill(json={**info, "ready": False})
-
-    context = browser.new_context(viewport=PHONE)
-    context.route("**/api/info", not_ready)
-    page = context.new_page()
-    page.errors = []
-    page.on("pageerror", lambda e: page.errors.append(str(e)))
-    page.goto(server.url + "?mode=two-stage")
-    page.wait_for_function("() => window.dualmotion?.state().search === 'Starting the search engine…'", timeout=60_000)
-    label = page.get_by_test_id("searching")
-    label.wait_for()
-    assert label.inner_text() == "Starting the search engine…"
-    page.screenshot(path=artifacts / "starting-phone.png")
-    context.unroute("**/api/info")  # the next poll hears ready
-    wait_for(page, "s.search === ''", timeout=20_000)
-    assert label.is_hidden()
     close(page)
 
 

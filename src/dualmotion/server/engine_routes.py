@@ -30,7 +30,6 @@ from dualmotion.server import models
 from dualmotion.server.display import display_response
 from dualmotion.server.reference import read_reference
 from dualmotion.server.rest_pose import rest_window
-from dualmotion.server.readiness import warming
 from dualmotion.retrieval import Match
 from dualmotion.retrieval.grafted import LeftOut
 from dualmotion.retrieval.timing import scaled_times
@@ -58,10 +57,10 @@ def window_index(db: Database, window_id: str) -> int:
 
 @router.get("/info", response_model=models.Info)
 def info(db: Db) -> dict:
-    """How much the loaded database holds, and whether the search engine is ready (warmed up)."""
+    """How much the loaded database holds."""
     return {"clips": len(db.clips), "windows": db.n_windows, "frames": int(db.com.shape[0]),
             "fps": db.fps, "window_length": db.window_length, "skeletons": len(db.skeletons),
-            "limbs": list(LIMBS), "ready": not warming(db)}
+            "limbs": list(LIMBS)}
 
 
 def _camera(camera: models.Camera) -> Camera:

@@ -496,9 +496,6 @@ class Info(BaseModel):
     window_length: int
     skeletons: int
     limbs: list[Limb]
-    # False while the server warms up (its first queries of each kind may wait for it): the page
-    # says "Starting the search engine…" until it is true.
-    ready: bool
 
 
 # A list of three rather than a tuple: a tuple's schema (prefixItems) is one

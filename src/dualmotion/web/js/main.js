@@ -7,7 +7,7 @@
 //   shadow_layer.js    the 2-D layer: the context's stroke and shadows
 //   strokes.js         a stroke: partial queries while drawn, the best match applied
 //   queries.js         which query a stroke asks
-//   search_status.js   "Searching…", "Starting the search engine…" beside the stroke
+//   search_status.js   "Searching…" beside the stroke when an answer is slow
 //   choices.js         taking another shadow, a sequence's segment, hover previews
 //   character.js       the character on show: motion, preview or rest pose
 //   design_state.js    undo steps, the saved view, a state from the server shown
@@ -141,7 +141,7 @@ async function start() {
   const asked = requestedDesign();
   const mode = asked.mode === 'one-stage' ? 'one-stage' : 'two-stage';
   applyState(page, emptyState(mode), true);
-  track(page, page.search.watchReady(api.info)).then((i) => { page.fps = i.fps; page.windowSeconds = i.window_length / i.fps; refreshUi(page); }, toastError);
+  track(page, api.info()).then((i) => { page.fps = i.fps; page.windowSeconds = i.window_length / i.fps; refreshUi(page); }, toastError);
   track(page, api.restPose()).then((m) => { page.rest = withGlb(m, () => track(page, api.restPoseGlb())); showCharacter(page); }, toastError);
   if (asked.id && !(await design.open(asked.id))) newDesign(page, mode);
   if (!asked.id) rememberDesign(null, mode);

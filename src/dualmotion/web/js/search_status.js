@@ -1,39 +1,24 @@
-// What the search engine is doing, shown beside the stroke so a person never
-// waits on a silent page: "Searching…" once an answer has taken longer than
-// SLOW_MS, and "Starting the search engine…" while the server still warms
-// up (its /api/info says ready: false; asked again every READY_POLL_MS
-// until it is ready). With no stroke on screen it stands over the upper middle of the view.
+// "Searching…" beside the stroke once an answer has taken longer than
+// SLOW_MS, so a person never waits on a silent page; with no stroke on
+// screen (other motions for a segment, say) it stands over the upper middle
+// of the view.
 //
 //   const search = new SearchStatus(element);
-//   const info = await search.watchReady(api.info);   // the first answer; later ones only update
-//   search.track(request);                             // a query on its way; returns it
-//   search.render(anchor, view.size);                  // every frame: anchor [x, y] CSS px, or null
+//   search.track(request);                 // a query on its way; returns it
+//   search.render(anchor, view.size);      // every frame: anchor [x, y] CSS px, or null
 
 const SLOW_MS = 300;
-const READY_POLL_MS = 1000;
 const GAP = 14; // CSS pixels between the stroke's end and the label
 const MARGIN = 8;
 
-export const STARTING = 'Starting the search engine…';
 export const SEARCHING = 'Searching…';
 
 export class SearchStatus {
   constructor(element) {
     this.element = element;
     this.label = element.querySelector('.label');
-    this.waiting = new Set(); // start times (ms) of the queries on their way
-    this.ready = true;
+    this.waiting = new Set(); // { start } (ms) of the queries on their way
     this.shown = null;
-  }
-
-  /** Ask `info()` (/api/info) now, and again until the server says it is ready; resolves to the first answer. */
-  async watchReady(info) {
-    const first = await info();
-    this.ready = first.ready !== false;
-    const poll = () => setTimeout(() => info().then((i) => { this.ready = i.ready !== false; }, () => {})
-      .finally(() => { if (!this.ready) poll(); }), READY_POLL_MS);
-    if (!this.ready) poll();
-    return first;
   }
 
   track(request) {
@@ -44,14 +29,13 @@ export class SearchStatus {
 
   /** What to say now, or '' for nothing. */
   message(now = performance.now()) {
-    if (!this.ready) return STARTING;
     for (const { start } of this.waiting) if (now - start > SLOW_MS) return SEARCHING;
     return '';
   }
 
   render(anchor, { width, height }) {
     const message = this.message();
-    const key = message && `${message} ${anchor ? anchor.map(Math.round).join(',') : 'top'}`;
+    const key = message && `${message} ${anchor ? anchor.map(Math.round).join(',') : 'middle'}`;
     if (key === this.shown) return;
     this.shown = key;
     this.element.hidden = !message;
