@@ -1,4 +1,4 @@
-"""dualmotion serve builds the indexes the first queries read before anyone queries."""
+"""The warm-up runs every kind of query once and builds the indexes the first queries read."""
 
 from __future__ import annotations
 
