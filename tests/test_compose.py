@@ -55,7 +55,8 @@ def test_limb_chain_comes_from_its_window_and_the_rest_from_the_body(db, limb):
     body, donor = window(db, WALK), window(db, PUNCH)
     chain = db.profile_of(db.window_index(WALK)).chain(limb)
     rest = [j for j in range(len(body.skeleton)) if j not in chain]
-    motion = compose(db, Design(WALK, limbs={limb: PUNCH}))
+    # Grafting alone: the balance that follows it moves the pelvis and the legs (test_balance.py).
+    motion = compose(db, Design(WALK, limbs={limb: PUNCH}, balance=False))
 
     np.testing.assert_array_equal(motion.rotations[:, chain], donor.rotations[:, chain])
     np.testing.assert_array_equal(motion.rotations[:, rest], body.rotations[:, rest])
@@ -69,8 +70,8 @@ def test_limb_chain_comes_from_its_window_and_the_rest_from_the_body(db, limb):
 
 def test_placement_moves_the_body_rigidly_and_keeps_the_limbs(db):
     placement = {"translation": [2.0, 0.0, -1.5], "yaw": 0.7}
-    plain = compose(db, Design(WALK, limbs={"left_hand": PUNCH}))
-    placed = compose(db, Design(WALK, placement, {"left_hand": PUNCH}))
+    plain = compose(db, Design(WALK, limbs={"left_hand": PUNCH}, balance=False))
+    placed = compose(db, Design(WALK, placement, {"left_hand": PUNCH}, balance=False))
     turn = Rotation.from_rotvec([0.0, 0.7, 0.0])
     (p0, q0), (p1, q1) = world(plain), world(placed)
     np.testing.assert_allclose(p1, turn.apply(p0.reshape(-1, 3)).reshape(p0.shape) + [2.0, 0.0, -1.5], atol=1e-9)

@@ -4,11 +4,19 @@ Brute force here never touches the engine's paths: it composes the design
 with every window in turn, reads the limb's path off the composite (its
 centre of mass and heading, in its body frame, or in the world), projects,
 resamples and measures each one, and sorts by (distance, window).
+
+The ranking is on the composite before its balance correction (designs with
+``balance=False`` here); a balanced design ranks each window grafted onto
+its body as its other limbs balance it, and shows the five it finds on the
+balanced composite: their paths are compose's within 1e-4 m, their
+distances measured on those paths, best first
+(``retrieval/balanced_matches.py``).
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -88,8 +96,8 @@ def test_top_k_is_brute_force_over_composed_designs(mixed, limb):
     for body in bodies:
         others = [o for o in LIMBS if o != limb][:2]
         donor = "dataset-1_bye_normal_001@0" if body.startswith("dataset") else "01_01@200"
-        for design in (Design(body, {"translation": [2.0, 0.0, -1.0], "yaw": 1.1}),
-                       Design(body, limbs={others[0]: donor, others[1]: donor, limb: donor})):
+        for design in (Design(body, {"translation": [2.0, 0.0, -1.0], "yaw": 1.1}, balance=False),
+                       Design(body, limbs={others[0]: donor, others[1]: donor, limb: donor}, balance=False)):
             target = db.window_ids[rng.integers(db.n_windows)]
             try:
                 path = limb_path(db, design.with_limb(limb, target), limb)
@@ -127,11 +135,22 @@ def test_paths_are_the_composites_on_the_default_database(db):
         # One rig for every clip: only windows shorter than the body are left out (short clips').
         shorter = db.window_frames < db.window_frames[db.window_index(design.global_window)]
         assert len(matches) == 5 and left_out(db, limb, design).windows == shorter.sum()
+        stroke = resample(clean_stroke(points), N)
         for m in matches:
             composed = limb_path(db, design.with_limb(limb, m.window), limb)
             np.testing.assert_allclose(m.path, composed, atol=1e-4)
             np.testing.assert_allclose(m.polyline, camera.project(composed)[0], atol=1e-2)
-        # Brute force over every window's grafted path (a sample of them checked against compose).
+            assert m.distance == pytest.approx(frechet(stroke, resample(camera.project(composed)[0], N)), abs=1e-6)
+        assert [m.distance for m in matches] == sorted(m.distance for m in matches)
+        # The balanced design ranks every window grafted onto its body as its other limbs balance it.
+        ranked = grafted_candidates(db, design, limb).candidates
+        pixels = camera.project(ranked.points[ranked.row_of[~shorter]].astype(float).reshape(-1, 3))[0]
+        distances = np.full(db.n_windows, np.inf)
+        distances[~shorter] = [frechet(stroke, resample(p, N)) for p in pixels.reshape((~shorter).sum(), -1, 2)]
+        assert {m.window for m in matches} == {db.window_ids[w] for w in best_k(distances, 5)[0]}
+        # The ranking without the balance: brute force over every window's grafted path (a sample checked
+        # against compose).
+        design = replace(design, balance=False)
         grafted = grafted_candidates(db, design, limb).candidates
         kept = np.flatnonzero(~shorter)
         assert np.all(grafted.row_of[kept] >= 0) and np.all(grafted.row_of[shorter] == -1)
@@ -144,8 +163,9 @@ def test_paths_are_the_composites_on_the_default_database(db):
         distances = np.full(db.n_windows, np.inf)
         distances[kept] = [frechet(stroke, resample(p, N)) for p in pixels]
         windows, distances = best_k(distances, 5)
-        assert [m.window for m in matches] == [db.window_ids[w] for w in windows]
-        np.testing.assert_allclose([m.distance for m in matches], distances, rtol=1e-9)
+        uncorrected = query_local(db, limb, points, camera, design=design)
+        assert [m.window for m in uncorrected] == [db.window_ids[w] for w in windows]
+        np.testing.assert_allclose([m.distance for m in uncorrected], distances, rtol=1e-9)
 
 
 def test_a_noise_free_stroke_of_the_grafted_path_finds_its_window_first(db):
@@ -198,7 +218,7 @@ def test_one_stage_top_k_is_brute_force_with_the_floor_lift(mixed):
     db, rng = mixed, np.random.default_rng(12)
     camera = Orbit(target=[0, 1, 0], azimuth=-0.4, elevation=0.35, distance=5).camera(900, 600)
     design = Design("dataset-1_walk_normal_001@0", {"translation": [1.0, 0.0, 0.5], "yaw": -0.7},
-                    {"right_foot": "dataset-1_punch_normal_001@20"})
+                    {"right_foot": "dataset-1_punch_normal_001@20"}, balance=False)
     points = drawn(limb_path(db, design.with_limb("left_foot", "dataset-1_bye_normal_001@0"), "left_foot", "world"),
                    camera, rng)
     expected, _ = brute(db, design, "left_foot", points, camera, False, "world")

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -61,8 +62,10 @@ def two(db):
     return sequence(db, [("16_15", 0, 80), ("16_31", 0, 80)])
 
 
-def with_limbs(design: SequenceDesign, limbs: dict) -> dict:
-    return {**design.to_json(), "limbs": limbs}
+def with_limbs(design: SequenceDesign, limbs: dict, balance: bool = True) -> dict:
+    """The design's JSON with ``limbs``; ``balance=False`` for grafting alone (the balance after it moves the
+    pelvis and the body's own legs: test_balance.py)."""
+    return {**design.to_json(), "limbs": limbs, **({} if balance else {"balance": False})}
 
 
 def profile(db):
@@ -70,7 +73,7 @@ def profile(db):
 
 
 def test_a_hand_over_three_segments_composes_with_its_pieces_and_leaves_the_body(db, three):
-    design = read_sequence_design(with_limbs(three, {"left_hand": HAND}), "d")
+    design = read_sequence_design(with_limbs(three, {"left_hand": HAND}, balance=False), "d")
     motion, body = compose_design(db, design), compose_sequence(db, three.segments)
     chain = profile(db).chain("left_hand")
     others = np.setdiff1d(np.arange(len(motion.skeleton)), chain)
@@ -102,7 +105,7 @@ def test_a_grafted_leg_keeps_the_floor_over_the_sequence(db, three):
 def test_junctions_of_grafted_pieces_turn_no_joint_faster_than_inside_them(db, three):
     limbs = {"left_hand": HAND, "right_foot": [{"window": "16_22@0", "at": 30, "frames": 70},
                                                {"window": "16_15@10", "at": 100}]}
-    design = read_sequence_design(with_limbs(three, limbs), "d")
+    design = read_sequence_design(with_limbs(three, limbs, balance=False), "d")
     motion, body = compose_design(db, design), compose_sequence(db, three.segments)
     speeds = angular_speed(motion)
     checked = 0
@@ -175,14 +178,17 @@ def test_a_body_can_be_any_stretch_of_a_composed_motion_exactly(db):
     for limb in LIMBS:
         candidates = on_body(db, g, body.window(0, 100), body.window(0, 100), limb).candidates
         for w in rng.choice(np.flatnonzero(candidates.row_of >= 0), 6, replace=False):  # long enough to cover it
-            chosen = design.with_pieces(limb, [Piece(db.window_ids[w], 0, 100)])
+            # As grafted: the balance after it (test_balance.py) is not in the candidates.
+            chosen = replace(design.with_pieces(limb, [Piece(db.window_ids[w], 0, 100)]), balance=False)
             path = body_paths(compose_design(db, chosen), profile(db)).limbs[:, LIMBS.index(limb)]
             np.testing.assert_allclose(candidates.points[candidates.row_of[w]], path, atol=1e-4)
 
 
 @pytest.fixture(scope="module")
 def asked(db, two):
-    """A casual left-hand stroke over the two-segment design, and the query's answer."""
+    """A casual left-hand stroke over the two-segment design (as grafted: its matches then report the
+    composite the parts' candidates are on; the balanced one is test_balance.py's), and the query's answer."""
+    two = replace(two, balance=False)
     target = two.with_pieces("left_hand", [Piece("14_02@100", 0, 80), Piece("14_02@180", 80, 80)])
     path = body_paths(compose_design(db, target), profile(db)).limbs[:, LIMBS.index("left_hand")]
     camera = local_camera(2.5, 0.5, 0.2, 800, 600)
@@ -193,6 +199,7 @@ def asked(db, two):
 
 def test_each_match_reports_what_composing_it_gives(db, two, asked):
     stroke, camera, matches = asked
+    two = replace(two, balance=False)
     assert len(matches) == 5 and [m.distance for m in matches] == sorted(m.distance for m in matches)
     g = db.window_index("16_15@0")
     body = compose_sequence(db, two.segments)

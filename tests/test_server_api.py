@@ -136,7 +136,9 @@ def test_compose_and_export_agree_joint_for_joint(client, db):
     positions = motion.global_positions()
     scale = np.ptp(np.array(shown["positions"])[..., 1]) / np.ptp(positions[..., 1])  # file units -> metres
     assert np.allclose(positions * scale, shown["positions"], atol=1e-3)
-    # The body is the placed window, the limbs come from elsewhere.
+    # The body is the placed window, the limbs come from elsewhere (as grafted: the balance after it moves the
+    # pelvis and the legs, test_balance.py).
+    shown = client.post("/api/compose", json={**choice(db), "balance": False}).json()
     body = client.get(f"/api/windows/{db.window_ids[50]}/motion", params={"x": 1.0, "z": -2.0, "yaw": 0.7}).json()
     profile = db.profile_of(50)
     legs = [profile.root, profile.left_ankle, profile.right_ankle]

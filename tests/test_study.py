@@ -130,6 +130,7 @@ def test_a_small_study_writes_every_output_with_sane_numbers(db, tmp_path):
 
     report = (tmp_path / "report.md").read_text(encoding="utf-8")
     assert "one-tailed paired t" in report and "### Control" in report and "![Euler MSE per reference](mse.png)" in report
+    assert "Balance: of the frames where a design stands on planted feet" in report  # both interfaces
     assert results_table(rows) in report
     assert (tmp_path / "mse.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

@@ -42,6 +42,9 @@ def register(subparsers) -> None:
     parser.add_argument("--follow-limb", dest="follow_limbs", action="append", default=[], metavar="LIMB=STROKE.json",
                         help="pin a limb's end to its stroke drawn in the local camera (body frame), by two-bone IK "
                              "(repeatable); over a --design it covers the frames of the limb's pieces")
+    parser.add_argument("--no-balance", dest="balance", action="store_false",
+                        help="leave the composite as grafted: no balance correction of the pelvis and trunk "
+                             "(by default the character stands over its feet as its body did)")
     parser.add_argument("--db", type=Path, metavar="FILE", help="database file (default: the embedded one)")
     parser.add_argument("-o", "--output", type=Path, required=True, metavar="OUT",
                         help="file to write: .bvh for BVH, .glb for binary glTF")
@@ -60,9 +63,11 @@ def run(args: argparse.Namespace) -> None:
     db = open_database(args.db)
     if args.design is not None:
         design = replace(load_sequence_design(args.design), follow=follow, limbs_follow=limbs_follow)
-        made = design_composition(db, design, str(args.design))
+        # --no-balance turns it off; without it, the design file says ("balance": false, or on).
+        made = design_composition(db, design if args.balance else replace(design, balance=False), str(args.design))
     else:
-        made = composition(db, Design(args.global_window, limbs=limbs, follow=follow, limbs_follow=limbs_follow))
+        made = composition(db, Design(args.global_window, limbs=limbs, follow=follow, limbs_follow=limbs_follow,
+                                      balance=args.balance))
     motion = made.motion
     write(motion, args.output)
     print(f"wrote {args.output}: {motion.n_frames} frames at {motion.fps:g} fps ({motion.name})")

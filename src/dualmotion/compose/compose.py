@@ -1,10 +1,11 @@
 """Turn a design into one motion: place the body's window, graft the limbs' windows, keep it on the floor,
-bend it onto the strokes it follows."""
+bend it onto the strokes it follows, keep it balanced."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from dualmotion.compose.balance import balanced, own_legs
 from dualmotion.compose.design import FEET, Design
 from dualmotion.compose.floor_contact import floor_lift, lifted, lowest_foot
 from dualmotion.compose.follow import follow_stroke, kept_legs
@@ -30,8 +31,9 @@ def compose(db: Database, design: Design) -> Motion:
     body raises :class:`CompositionError`, as do windows whose chains'
     roles differ from the body's, naming both.
 
-    With a ``follow`` stroke the motion is then bent onto it, and with ``limbs_follow`` each of
-    those limbs is pinned to its stroke (:mod:`~dualmotion.compose.follow`,
+    With a ``follow`` stroke the motion is then bent onto it, with ``balance`` (the default) it
+    stands over its feet as the body did (:mod:`~dualmotion.compose.balance`), and with
+    ``limbs_follow`` each of those limbs is pinned to its stroke (:mod:`~dualmotion.compose.follow`,
     :mod:`~dualmotion.compose.follow_limb`); :func:`composition` says how far it was bent.
 
     >>> db = Database.open_default()                                               # doctest: +SKIP
@@ -60,7 +62,10 @@ def composition(db: Database, design: Design) -> Composition:
     if FEET & design.limbs.keys():
         motion = lifted(motion, floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile)))
     grafted = {limb: [(0, motion.n_frames)] for limb in design.limbs}
-    motion, bend = follow_stroke(motion, profile, design.follow, kept_legs(grafted, motion.n_frames))
+    kept = kept_legs(grafted, motion.n_frames)
+    motion, bend = follow_stroke(motion, profile, design.follow, kept)
+    if design.balance and design.limbs:
+        motion = balanced(motion, body, profile, own_legs(kept, body.fps))
     motion = follow_limbs(motion, profile, design.limbs_follow)
     return Composition(motion, bend)
 

@@ -6,7 +6,9 @@ so they are grafted onto the new body; clearing a limb gives it back the
 body's own movement. A design may also carry the strokes it follows
 (:mod:`~dualmotion.compose.follow`: ``follow``, the path as drawn, and
 ``limbs_follow``, a limb's stroke to pin it to), kept across those choices
-(a limb's goes with the limb when it is cleared).
+(a limb's goes with the limb when it is cleared). ``balance`` (default on)
+corrects the composite's balance after grafting
+(:mod:`~dualmotion.compose.balance`).
 
 >>> d = Design("02_01@0").with_limb("left_hand", "14_02@120")
 >>> d = d.with_global("09_01@30", {"translation": [1.0, 0.0, 0.0], "yaw": 0.0})
@@ -32,13 +34,15 @@ FEET = frozenset({"left_foot", "right_foot"})
 
 @dataclass(frozen=True)
 class Design:
-    """``global_window`` placed by ``placement``; ``limbs`` maps a limb to its window id."""
+    """``global_window`` placed by ``placement``; ``limbs`` maps a limb to its window id; ``balance``: the
+    composite is balanced after grafting."""
 
     global_window: str
     placement: Mapping = field(default_factory=lambda: dict(IDENTITY))
     limbs: Mapping[str, str] = field(default_factory=dict)
     follow: DrawnStroke | None = None
     limbs_follow: Mapping[str, DrawnStroke] = field(default_factory=dict)
+    balance: bool = True
 
     def __post_init__(self):
         parse_placement(self.placement)

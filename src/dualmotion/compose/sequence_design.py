@@ -11,7 +11,8 @@ Design frames are the joined segments' frames, counted from 0 (here 0 to
 {}`` is the body alone, as the sequence query prints it. A design may also
 follow strokes, as a one-window design does (``follow``, ``limbs_follow``:
 :mod:`~dualmotion.compose.follow`), a limb's over the span of design frames
-it was drawn for.
+it was drawn for. An optional ``"balance": false`` leaves the composite as
+grafted (by default it is balanced, :mod:`~dualmotion.compose.balance`).
 
 >>> design = read_sequence_design(json.load(open("design.json")), "design.json")  # doctest: +SKIP
 >>> write_bvh(compose_design(db, design), "long.bvh")                              # doctest: +SKIP
@@ -23,6 +24,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from dualmotion.compose.balance import balanced, own_legs
 from dualmotion.compose.compose import Composition
 from dualmotion.compose.design import FEET, require_limb
 from dualmotion.compose.floor_contact import floor_lift, lifted, lowest_foot
@@ -38,12 +40,14 @@ from dualmotion.motion.profile import SkeletonProfile
 
 @dataclass(frozen=True)
 class SequenceDesign:
-    """Segments joined one after another and, per limb, pieces grafted over them."""
+    """Segments joined one after another and, per limb, pieces grafted over them; ``balance``: the
+    composite is balanced after grafting."""
 
     segments: tuple[Segment, ...]
     limbs: Mapping[str, tuple[Piece, ...]] = field(default_factory=dict)
     follow: DrawnStroke | None = None
     limbs_follow: Mapping[str, DrawnStroke] = field(default_factory=dict)
+    balance: bool = True
 
     def with_pieces(self, limb: str, pieces) -> SequenceDesign:
         """``limb`` given ``pieces`` (none: the body's own movement)."""
@@ -52,7 +56,8 @@ class SequenceDesign:
 
     def to_json(self) -> dict:
         return {"segments": [s.to_json() for s in self.segments],
-                "limbs": {limb: [p.to_json() for p in pieces] for limb, pieces in self.limbs.items()}}
+                "limbs": {limb: [p.to_json() for p in pieces] for limb, pieces in self.limbs.items()},
+                **({} if self.balance else {"balance": False})}
 
 
 def read_sequence_design(data, where: str) -> SequenceDesign:
@@ -60,7 +65,9 @@ def read_sequence_design(data, where: str) -> SequenceDesign:
     are ignored), or CompositionError naming ``where`` and what is wrong. How its pieces fit the
     segments is checked when it is composed."""
     segments = read_design(data, where)
-    limbs = data.get("limbs", {})
+    limbs, balance = data.get("limbs", {}), data.get("balance", True)
+    if not isinstance(balance, bool):
+        raise CompositionError(f'{where}: "balance" is true or false, got {balance!r}')
     if not isinstance(limbs, Mapping):
         raise CompositionError(f'{where}: "limbs" maps a limb to its pieces, got {limbs!r}')
     for limb in limbs:
@@ -68,7 +75,8 @@ def read_sequence_design(data, where: str) -> SequenceDesign:
             require_limb(limb)
         except CompositionError as error:
             raise CompositionError(f'{where}: "limbs": {error}') from None
-    return SequenceDesign(tuple(segments), {limb: read_pieces(p, limb, where) for limb, p in limbs.items() if p})
+    return SequenceDesign(tuple(segments), {limb: read_pieces(p, limb, where) for limb, p in limbs.items() if p},
+                          balance=balance)
 
 
 def load_sequence_design(path: Path) -> SequenceDesign:
@@ -78,9 +86,8 @@ def load_sequence_design(path: Path) -> SequenceDesign:
 
 def compose_design(db, design: SequenceDesign, where: str = "design") -> Motion:
     """The design's motion: its segments joined (:func:`~dualmotion.compose.sequence.compose_sequence`),
-    each limb's pieces grafted on, and, when a leg is grafted, the body's floor contact kept
-    (:mod:`~dualmotion.compose.floor_contact`), then bent onto the strokes it follows.
-    CompositionError names a piece that does not fit.
+    each limb's pieces grafted on, and then :func:`finished`. CompositionError names a piece that does
+    not fit.
 
     >>> compose_design(db, SequenceDesign(segments, {"left_hand": (Piece("14_02@10", 60),)})).n_frames  # doctest: +SKIP
     """
@@ -91,12 +98,24 @@ def design_composition(db, design: SequenceDesign, where: str = "design") -> Com
     """:func:`compose_design`'s motion and how far it was bent onto its follow stroke: the steps in order."""
     body = compose_sequence(db, design.segments)
     profile = sequence_profile(db, design)
-    motion = graft_limbs(db, body, profile, design.limbs, where)
+    return finished(db, body, graft_limbs(db, body, profile, design.limbs, where), profile, design, where)
+
+
+def finished(db, body: Motion, motion: Motion, profile: SkeletonProfile, design: SequenceDesign,
+             where: str = "design") -> Composition:
+    """What follows grafting, in order: ``motion`` (``body``, the joined segments, with ``design``'s limbs
+    grafted) keeps the body's floor contact where a leg is grafted (:mod:`~dualmotion.compose.floor_contact`),
+    is bent onto the stroke it follows, stands over its feet as the body did unless the design says not
+    (:mod:`~dualmotion.compose.balance`: a grafted leg's pieces are the frames it is let go), and has its
+    limbs pinned to theirs. The limb sequence query repeats it for its matches."""
     if FEET & design.limbs.keys():
         motion = lifted(motion, floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile)))
     grafted = {limb: [(at, n) for _, at, n in check_pieces(db, profile, limb, pieces, motion.n_frames, where)]
                for limb, pieces in design.limbs.items()}
-    motion, bend = follow_stroke(motion, profile, design.follow, kept_legs(grafted, motion.n_frames))
+    kept = kept_legs(grafted, motion.n_frames)
+    motion, bend = follow_stroke(motion, profile, design.follow, kept)
+    if design.balance and design.limbs:
+        motion = balanced(motion, body, profile, own_legs(kept, body.fps))
     # A limb's stroke without a span was drawn for the frames its pieces cover, or for all of them.
     spans = {limb: (stretches[0][0], sum(stretches[-1])) for limb, stretches in grafted.items() if stretches}
     motion = follow_limbs(motion, profile, {limb: drawn if drawn.span is not None or limb not in spans

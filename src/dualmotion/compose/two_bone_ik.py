@@ -7,8 +7,10 @@ normal to bring the ankle back on its old line, then about the axis
 between the old and the target line. The knee therefore turns as a hinge
 in its own bend plane, and the knee keeps pointing where it pointed. A
 target out of reach is moved onto the nearest reachable distance (leg
-straight, or folded). The foot keeps its world orientation, or takes the
-one given, so a planted foot stays as it was on the floor.
+straight, or folded; a leg straighter than that already may stay as
+straight, so a target where its ankle is leaves it as it was). The foot
+keeps its world orientation, or takes the one given, so a planted foot
+stays as it was on the floor.
 
 A leg passing through straight (a blend can take it there for a frame)
 has no bend plane of its own, and just past it the plane's normal points
@@ -81,7 +83,10 @@ def _solve(a, b, c, targets, parent, hip, knee, foot):
         thigh_v, shin_v, whole = _sub(b[f], a[f]), _sub(c[f], b[f]), _sub(c[f], a[f])
         aim_v = _sub(targets[f], a[f])
         thigh, shin = _norm(thigh_v), _norm(shin_v)
-        reach = min(max(_norm(aim_v), abs(thigh - shin) + REACH), thigh + shin - REACH)
+        # A leg straighter than the guard already may stay as straight: a target where its ankle is
+        # leaves it as it was (the guard would bend it).
+        straightest = max(thigh + shin - REACH, _norm(whole))
+        reach = min(max(_norm(aim_v), abs(thigh - shin) + REACH), straightest)
         normal = _cross(whole, thigh_v)
         turned_hinge = _rotate(_q(knee[f]), hinge)
         knee_now = _angle(_neg(thigh_v), shin_v)

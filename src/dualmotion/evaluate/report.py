@@ -103,6 +103,8 @@ def _report(db: Database, references: list[Reference], trials: list[Trial], rows
         "The paper found t = 2.48, p = 0.01 with 14 people. Here t > 0 means two-stage designs were closer "
         "to the reference (the test's alternative: one-stage errors are larger).",
         "",
+        _balance(trials),
+        "",
         results_table(rows),
         "",
         "Mean ± sample SD over users; t and p of the Euler MSE (– where the test is undefined: every user's "
@@ -188,6 +190,20 @@ def _pace(figures: dict) -> str:
         f"speed by more than 1.5×.",
         f"- Walk, then run: {figures['walk_then_run']:.0%} of the strokes' best sequences walk, then run, each "
         f"within 30 % of the speed drawn.", ""]) + "\n"
+
+
+def _balance(trials: list[Trial]) -> str:
+    """How the designs of each interface stand over their feet (compose.balance), against their bodies alone."""
+    def share(interface: str, prefix: str) -> str:
+        chosen = [t for t in trials if t.interface == interface]
+        outside = sum(getattr(t, f"{prefix}outside_frames") for t in chosen)
+        supported = sum(getattr(t, f"{prefix}supported_frames") for t in chosen)
+        return f"{outside / supported:.0%} of {supported}" if supported else "none of 0"
+    return ("Balance: of the frames where a design stands on planted feet (at least three foot joints lower than "
+            "8 cm and slower than 0.4 m/s), its centre of mass is outside their hull on "
+            f"{share('two-stage', '')} (two-stage) and {share('one-stage', '')} (one-stage), against "
+            f"{share('two-stage', 'body_')} for the bodies alone: designs are balanced after grafting "
+            "(`compose.balance`), so a grafted limb may shift the pelvis and lean the trunk, but not tip the body.")
 
 
 def _control(rows: list[dict]) -> str:

@@ -26,11 +26,13 @@ Users draw at the pace they watched (timed strokes, the page's default:
 they also type the action word of the reference's descriptions
 (``Recipe.words``) for each query.
 
-Each design is composed and compared with the reference by the three
-metrics of :mod:`~dualmotion.evaluate.metrics` (a design on the body of a
-clip shorter than a window, which ends before its reference does, stands
-in its last pose for the rest); each query also records
-whether the reference's true window came first, or among the first five.
+Each design is composed (balanced, as the page composes it) and compared
+with the reference by the three metrics of :mod:`~dualmotion.evaluate.metrics`
+(a design on the body of a clip shorter than a window, which ends before its
+reference does, stands in its last pose for the rest); each query also records
+whether the reference's true window came first, or among the first five, and
+each design how it stands over its feet against its body alone
+(:func:`~dualmotion.compose.support.outside_frames`).
 
 >>> db = Database.open_default()                                           # doctest: +SKIP
 >>> trials = run_study(db, build_references(db), users=14, seed=0)  # doctest: +SKIP
@@ -45,6 +47,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from dualmotion.compose import Design, compose
+from dualmotion.compose.support import outside_frames
 from dualmotion.database import Database
 from dualmotion.evaluate.metrics import motion_errors
 from dualmotion.evaluate.references import Reference
@@ -77,6 +80,10 @@ class Trial:
     euler_mse: float
     geodesic_deg: float
     position_m: float
+    supported_frames: int  # frames of the design standing on planted feet (compose.support)
+    outside_frames: int  # of those, frames whose centre of mass is outside the planted feet's hull
+    body_supported_frames: int  # the same for the chosen body alone
+    body_outside_frames: int
 
 
 def run_study(db: Database, references: list[Reference], users: int = 14, seed: int = 0,
@@ -111,6 +118,8 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
     # Both interfaces judge limb windows as they will move on the chosen body, and the user
     # takes the shadow that looks most like the reference in the view they drew in.
     chosen = Design(body.window, body.placement)
+    profile = db.profile_of(db.window_index(body.window))
+    body_balance = outside_frames(compose(db, chosen), profile)[::-1]
     local_view = user_local_camera(reference.limb, reference.limb_body, rng)
     strokes = (_stroke(local_view, reference.limb_body, rng, noise, timed, db.fps),
                _stroke(view, reference.limb_world, rng, noise, timed, db.fps))
@@ -126,11 +135,13 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
         # What the same stroke finds on the reference's own body: the part of a miss the body explains.
         on_truth = query(Design(reference.design.global_window, reference.design.placement))
         design = Design(body.window, body.placement, {reference.limb: limb.window})
-        errors = motion_errors(_held(compose(db, design), reference.motion.n_frames), reference.motion)
+        motion = compose(db, design)
+        errors = motion_errors(_held(motion, reference.motion.n_frames), reference.motion)
         trials.append(Trial(reference.name, user, interface, body.window, limb.window,
                             _rank(bodies, reference.design.global_window), _rank(limbs, reference.limb_window),
                             _near_rank(limbs, reference.limb_window), _rank(on_truth, reference.limb_window),
-                            errors.euler_mse, errors.geodesic_deg, errors.position_m))
+                            errors.euler_mse, errors.geodesic_deg, errors.position_m,
+                            *outside_frames(motion, profile)[::-1], *body_balance))
     return trials
 
 

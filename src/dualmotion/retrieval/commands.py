@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -85,6 +86,8 @@ def _common(parser: argparse.ArgumentParser) -> None:
                              "then taken as it moves once grafted (without it, on its own clip's torso)")
     parser.add_argument("--with", dest="with_limbs", action="append", default=[], metavar="LIMB=CLIP@START",
                         help="with --body: a limb already chosen for the design (repeatable)")
+    parser.add_argument("--no-balance", dest="balance", action="store_false",
+                        help="with --body or --design: the composite as grafted, without the balance correction")
     parser.add_argument("--db", type=Path, metavar="FILE", help="a .dmdb database (default: the shipped one)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
 
@@ -102,7 +105,9 @@ def run_query(args: argparse.Namespace) -> None:
         if args.design is None or design is not None:
             raise StrokeError("--stage local --sequence needs --design DESIGN.json (a sequence design), "
                               "not --body: the limb's pieces are matched over it")
-        _print_sequences(args, query_limb_sequence(db, _limb(args), points, camera, load_sequence_design(args.design),
+        sequence_design = load_sequence_design(args.design)
+        sequence_design = sequence_design if args.balance else replace(sequence_design, balance=False)
+        _print_sequences(args, query_limb_sequence(db, _limb(args), points, camera, sequence_design,
                                                    span=_span(args.span), k=args.k, **drawn), limb=True)
         return
     if args.span is not None:
@@ -253,7 +258,7 @@ def _design(args: argparse.Namespace) -> Design | None:
         if not equals or not window:
             raise CompositionError(f"--with {given!r}: give LIMB=CLIP@START, for example left_hand=14_02@10")
         limbs[limb] = window
-    return Design(args.body, limbs=limbs)
+    return Design(args.body, limbs=limbs, balance=args.balance)
 
 
 def _limb(args: argparse.Namespace) -> str:

@@ -36,7 +36,7 @@ import numpy as np
 from numba import njit, prange
 from scipy.spatial.transform import Rotation
 
-from dualmotion.compose.compose import assemble
+from dualmotion.compose.compose import assemble, compose
 from dualmotion.compose.design import FEET, Design
 from dualmotion.compose.floor_contact import floor_lift, lowest_foot
 from dualmotion.database.floor import foot_joints
@@ -80,6 +80,7 @@ def grafted_candidates(db, design: Design, limb: str, frame: str = "body") -> Gr
     """Every graftable window's ``limb`` path ``(W', L, 3)`` on ``design``'s body, as ``compose`` makes it:
     in the composite's body frame (``frame="body"``), or in the world (``"world"``, placement and floor
     lift included). The design's own choice for ``limb``, if any, is ignored: it is what is being chosen.
+    With ``design.balance`` (and other limbs chosen) the body is the design less ``limb``, balanced.
 
     >>> grafted = grafted_candidates(db, Design("05_01@0", limbs={"head": "14_02@10"}), "left_hand")  # doctest: +SKIP
     >>> grafted.candidates.points.shape, grafted.left_out.windows                                     # doctest: +SKIP
@@ -89,13 +90,18 @@ def grafted_candidates(db, design: Design, limb: str, frame: str = "body") -> Gr
         raise DatabaseError(f"unknown frame {frame!r}: choose one of {', '.join(FRAMES)}")
     body = design.without_limb(limb)
     key = (frame, limb, body.global_window, tuple(sorted(body.limbs.items())),
-           _placement_key(body.placement) if frame == "world" else None)
+           _placement_key(body.placement) if frame == "world" else None, body.balance and bool(body.limbs))
     return recent(db, "grafted", key, lambda: _build(db, body, limb, frame), DESIGNS_KEPT)
 
 
 def _build(db, design: Design, limb: str, frame: str) -> Grafted:
     g = db.window_index(design.global_window)
     body, motion = assemble(db, design)
+    if design.balance and design.limbs:
+        # The body as its other limbs balance it (compose.balance): what a candidate then changes of
+        # the balance is its own part, and the matches are composed balanced with it
+        # (retrieval.balanced_matches). Lifted already, so the world frame's lift adds nothing more.
+        motion = compose(db, design)
     return on_body(db, g, body, motion, limb, frame, bool(FEET & design.limbs.keys()))
 
 

@@ -36,7 +36,9 @@ the pose jump in the following piece's first frames
 from the piece's own path by what the transition cost measured; from the
 end of each blend on they agree within float32 (1e-4 m). What a match
 reports (``path``, ``polyline``) is the composite's own: the design with
-the match's pieces, composed.
+the match's pieces, composed, floor lift and balance included (the parts'
+candidates are ranked before the balance, which depends on the pieces:
+:mod:`~dualmotion.retrieval.balanced_matches`).
 
 >>> best = query_limb_sequence(db, "left_hand", stroke_px, hand_view, design)[0]  # doctest: +SKIP
 >>> motion = compose_design(db, best.design)  # its left hand follows best.path    # doctest: +SKIP
@@ -53,7 +55,7 @@ import numpy as np
 from dualmotion.compose.design import require_limb
 from dualmotion.compose.pieces import Piece, check_pieces, graft_pieces
 from dualmotion.compose.sequence import compose_sequence, segment_clip
-from dualmotion.compose.sequence_design import SequenceDesign, graft_limbs, sequence_profile
+from dualmotion.compose.sequence_design import SequenceDesign, finished, graft_limbs, sequence_profile
 from dualmotion.database import LIMBS
 from dualmotion.errors import StrokeError
 from dualmotion.motion.body_paths import body_paths
@@ -110,6 +112,7 @@ class _Body:
     motion: object
     profile: object
     window: int  # a window of the design's skeleton, which chain_vectors reads it by
+    joined: object  # the segments joined, no limb grafted: the body the balance measures against
 
 
 def query_limb_sequence(db, limb: str, points_px: np.ndarray, camera: Camera, design: SequenceDesign,
@@ -183,7 +186,9 @@ def _match(db, body: _Body, design: SequenceDesign, limb: str, span, stretches, 
             if at + n <= first or at >= stop]
     chosen = design.with_pieces(limb, sorted([*kept, *pieces], key=lambda p: p.at))
     spans = check_pieces(db, body.profile, limb, chosen.limbs[limb], frames, "design")
-    motion = graft_pieces(db, body.motion, body.profile, limb, spans)
+    # What compose_design makes after grafting (the floor lift, the balance): the limb as the user gets it.
+    motion = finished(db, body.joined, graft_pieces(db, body.motion, body.profile, limb, spans), body.profile,
+                      chosen).motion
     path = body_paths(motion.window(first, stop), body.profile).limbs[:, LIMBS.index(limb)]
     pixels, in_front = camera.project(path)
     return LimbSequenceMatch(limb, pieces, chosen, span, cost, np.clip(pixels[in_front], -FAR_PIXELS, FAR_PIXELS),
@@ -195,11 +200,12 @@ def _body(db, design: SequenceDesign, limb: str) -> _Body:
     def build() -> _Body:
         profile = sequence_profile(db, design)
         others = {other: pieces for other, pieces in design.limbs.items() if other != limb}
-        motion = graft_limbs(db, compose_sequence(db, design.segments), profile, others)
+        joined = compose_sequence(db, design.segments)
+        motion = graft_limbs(db, joined, profile, others)
         own = np.flatnonzero(db.window_clip == segment_clip(db, design.segments[0]))
         window = int(own[0]) if len(own) else next(w for w in range(db.n_windows)
                                                    if db.profile_of(w).skeleton is profile.skeleton)
-        return _Body(motion, profile, window)
+        return _Body(motion, profile, window, joined)
     return recent(db, "limb sequence bodies", (limb, _key(design, limb)), build, DESIGNS_KEPT)
 
 

@@ -35,6 +35,7 @@ from dualmotion.compose.design import Design
 from dualmotion.errors import CameraError, CompositionError, DatabaseError, StrokeError
 from dualmotion.motion.body_frame import yaw_rotation
 from dualmotion.sketch.camera import Camera, flat_view, project_points
+from dualmotion.retrieval.balanced_matches import balanced_matches
 from dualmotion.retrieval.candidates import ground_yaw, path_length
 from dualmotion.retrieval.grafted import LeftOut, grafted_candidates
 from dualmotion.retrieval.index import (Candidates, global_candidates, ground_candidates, limb_candidates,
@@ -105,9 +106,13 @@ def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5
     limbs, centre of mass and heading; the design's own ``limb`` choice is
     ignored), so each match's ``path`` is exactly the grafted limb's; windows
     that cannot be grafted are left out (:func:`left_out` says how many and
-    why). Without it, each window is matched on its own clip's torso, as in
-    the paper. Matches carry no placement. ``times`` and ``words`` as for
-    :func:`query_global`.
+    why). With ``design.balance`` the body is the one its other limbs
+    balance, and the matches of a whole stroke are then shown composed
+    balanced with them (:mod:`~dualmotion.retrieval.balanced_matches`); a
+    partial stroke's, the shadows while the pen moves, are the ranking's
+    (a composition per match would slow them tenfold). Without it,
+    each window is matched on its own clip's torso, as in the paper. Matches
+    carry no placement. ``times`` and ``words`` as for :func:`query_global`.
 
     >>> hand_view = local_camera(2.5, 0.0, 0.2, 800, 600)                                       # doctest: +SKIP
     >>> best = query_local(db, "left_hand", points, hand_view, design=design)[0]                 # doctest: +SKIP
@@ -120,7 +125,10 @@ def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5
     found, distances = _search(paths, True, projection_query(camera.view_projection, camera), stroke, lam, k, partial)
     polylines = _polylines(paths, found, camera.view_projection, camera)
     paths_3d = paths.points[paths.row_of[found]].astype(float)
-    return _matches(db, found, distances, polylines, [None] * len(found), _speeds(paths, found), paths_3d)
+    matches = _matches(db, found, distances, polylines, [None] * len(found), _speeds(paths, found), paths_3d)
+    if design is None or partial:
+        return matches
+    return balanced_matches(db, design, limb, matches, camera, stroke, lam)
 
 
 def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, placement: Mapping | None = None,
@@ -131,7 +139,8 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
 
     With ``design``, each window's limb moves as it will once grafted onto that design's body,
     placed by the design's own placement (``placement`` is then not needed), and each match's
-    ``path`` is that limb's world path. ``times`` and ``words`` as for :func:`query_global`.
+    ``path`` is that limb's world path (balanced, as :func:`query_local`'s). ``times`` and ``words`` as for
+    :func:`query_global`.
 
     >>> query_one_stage_limb(db, "left_hand", points, camera, best.placement, k=5)  # doctest: +SKIP
     >>> query_one_stage_limb(db, "left_foot", points, camera, design=design)        # doctest: +SKIP
@@ -152,8 +161,11 @@ def query_one_stage_limb(db, limb: str, points_px: np.ndarray, camera: Camera, p
     placed = {"translation": [float(v) for v in translation], "yaw": yaw}
     # About a design the candidates are world paths already: the page can draw them under any camera.
     world = paths.points[paths.row_of[found]].astype(float) if design is not None else None
-    return _matches(db, found, distances, _polylines(paths, found, matrix, camera), [placed] * len(found),
-                    _speeds(paths, found), world)
+    matches = _matches(db, found, distances, _polylines(paths, found, matrix, camera), [placed] * len(found),
+                       _speeds(paths, found), world)
+    if design is None or partial:
+        return matches
+    return balanced_matches(db, design, limb, matches, camera, stroke, lam, "world")
 
 
 def left_out(db, limb: str, design: Design | None) -> LeftOut:

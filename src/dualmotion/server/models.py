@@ -145,6 +145,9 @@ FOLLOW_HELP = ("bend the motion onto this stroke, the path as drawn (its centre 
 LIMBS_FOLLOW_HELP = "pin each of these limbs' ends to its stroke, drawn in the local camera (compose.follow_limb)"
 
 
+BALANCE_HELP = "balance the composite after grafting (compose.balance); false leaves it as grafted"
+
+
 class DesignChoice(Strict):
     """Which body window, placed where, which window each limb comes from, and the strokes it follows."""
 
@@ -152,6 +155,7 @@ class DesignChoice(Strict):
     limbs: dict[Limb, WindowId] = {}
     follow: FollowStroke | None = Field(None, description=FOLLOW_HELP)
     limbs_follow: dict[Limb, FollowStroke] = Field({}, description=LIMBS_FOLLOW_HELP)
+    balance: bool = Field(True, strict=True, description=BALANCE_HELP)
 
 
 DESIGN_HELP = ("the design the limb will be grafted onto: each window is matched as it will move once grafted "
@@ -214,6 +218,7 @@ class SequenceDesign(Strict):
     limbs: dict[Limb, Annotated[list[Piece], Field(max_length=MAX_SEGMENTS)]] = {}
     follow: FollowStroke | None = Field(None, description=FOLLOW_HELP)
     limbs_follow: dict[Limb, SpanFollowStroke] = Field({}, description=LIMBS_FOLLOW_HELP)
+    balance: bool = Field(True, strict=True, description=BALANCE_HELP)
 
 
 class SequenceMatch(BaseModel):
@@ -356,13 +361,13 @@ class SequenceState(Strict):
             raise ValueError(f"segment {self.segment} does not exist: the sequence has {len(self.segments)}")
         return self
 
-    def design(self, follow: bool = False) -> SequenceDesign:
+    def design(self, follow: bool = False, balance: bool = True) -> SequenceDesign:
         """The design these segments and pieces make; with ``follow`` it follows the stroke of the
-        path (``stroke`` and ``camera``) and each limb its own."""
+        path (``stroke`` and ``camera``) and each limb its own; ``balance`` as the state says."""
         return SequenceDesign(
             segments=self.segments, limbs={limb: s.pieces for limb, s in self.limbs.items()},
             follow=_followed(self.stroke, self.camera) if follow else None,
-            limbs_follow=_limbs_followed(self.limbs) if follow else {})
+            limbs_follow=_limbs_followed(self.limbs) if follow else {}, balance=balance)
 
 
 def _followed(stroke: list, camera: Camera) -> dict | None:
@@ -390,6 +395,8 @@ class DesignState(Strict):
     follow: bool = Field(False, strict=True, description="the motion follows the path's stroke as drawn, and "
                                                          "each limb its own (two-stage: the one-stage baseline "
                                                          "stays the paper's); left out: it does not")
+    balance: bool = Field(True, strict=True, description="the design's motion is balanced after grafting (the "
+                                                         "page's Balance toggle); kept only when false")
     camera_state: CameraState = {}
 
     @model_validator(mode="after")
@@ -409,6 +416,8 @@ class DesignState(Strict):
             del data["sequence"]
         if data.get("follow") is False:
             del data["follow"]
+        if data.get("balance") is True:  # and one balanced, as before there was a choice
+            del data["balance"]
         return data
 
     def choice(self) -> DesignChoice | None:
@@ -420,13 +429,13 @@ class DesignState(Strict):
         return DesignChoice(global_=GlobalChoice(window=self.global_.window, placement=self.global_.placement),
                             limbs={limb: s.window for limb, s in self.limbs.items()},
                             follow=_followed(self.global_.stroke, self.global_.camera) if follows else None,
-                            limbs_follow=_limbs_followed(self.limbs) if follows else {})
+                            limbs_follow=_limbs_followed(self.limbs) if follows else {}, balance=self.balance)
 
     def sequence_design(self) -> SequenceDesign | None:
         """The sequence design this state has applied, with the strokes it follows, or None."""
         if self.sequence is None:
             return None
-        return self.sequence.design(self.follow and self.mode == "two-stage")
+        return self.sequence.design(self.follow and self.mode == "two-stage", self.balance)
 
 
 class SegmentQuery(Strict):

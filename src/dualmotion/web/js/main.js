@@ -13,6 +13,7 @@
 //   camera_gestures.js orbit, pan and zoom of the stage's camera
 //   reference_motion.js the reference BVH kept with the design
 //   downloads.js       Save as BVH or glTF
+//   balance_toggle.js  the design's Balance toggle
 //   settings.js        toggles and small controls kept in this browser
 //   pace_controls.js   the Timing control and the action-word box
 //   follow.js          Follow stroke: the chosen motion bent onto the path as drawn
@@ -21,6 +22,7 @@
 //   test_hook.js       window.dualmotion.state() for tests
 
 import * as api from './api.js';
+import { bindBalance } from './balance_toggle.js';
 import { cameraGestures } from './camera_gestures.js';
 import { motionCache, showCharacter } from './character.js';
 import { hover, selectSegment, tap } from './choices.js';
@@ -115,6 +117,7 @@ $('reference-close').addEventListener('click', () => closeReference(page));
 bindSetting('mannequin', (on) => page.character?.showMannequin(on));
 bindPaceControls(page);
 bindFollow(page);
+bindBalance(page);
 
 new StrokeInput(canvas, {
   mode: () => ui.tool,

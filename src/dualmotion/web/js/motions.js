@@ -19,23 +19,25 @@ export function sequenceWith(state, segments) {
 /** The DesignChoice of a design state (a sequence design's {segments, limbs: {limb: pieces}}), or
  * null before the body's path is chosen. */
 export function choiceOf(state) {
+  const balance = state.balance === false ? { balance: false } : {}; // balanced unless turned off
   if (state.sequence) {
     const limbs = Object.fromEntries(Object.entries(state.sequence.limbs ?? {}).map(([limb, r]) => [limb, r.pieces]));
-    return { segments: state.sequence.segments, limbs };
+    return { segments: state.sequence.segments, limbs, ...balance };
   }
   if (!state.global) return null;
   const limbs = Object.fromEntries(Object.entries(state.limbs).map(([limb, r]) => [limb, r.window]));
-  return { global: { window: state.global.window, placement: state.global.placement }, limbs };
+  return { global: { window: state.global.window, placement: state.global.placement }, limbs, ...balance };
 }
 
 /** The state's choice with one candidate swapped in, for the body (`kind: 'global'`: a window or a
  * sequence) or a limb. */
 export function choiceWith(state, context, match) {
   const choice = choiceOf(state);
-  if (match.limb) return { segments: match.segments, limbs: match.limbs };
+  const balance = state.balance === false ? { balance: false } : {};
+  if (match.limb) return { segments: match.segments, limbs: match.limbs, ...balance };
   if (match.segments) return choiceOf({ ...state, global: null, sequence: sequenceWith(state, match.segments) });
   if (context.kind === 'global') {
-    return { global: { window: match.window, placement: match.placement }, limbs: choice?.limbs ?? {} };
+    return { global: { window: match.window, placement: match.placement }, limbs: choice?.limbs ?? {}, ...balance };
   }
   return { ...choice, limbs: { ...choice.limbs, [context.limb]: match.window } };
 }

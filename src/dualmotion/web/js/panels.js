@@ -4,6 +4,7 @@
 //
 //   refreshUi(page);
 
+import { showBalance } from './balance_toggle.js';
 import { candidateText } from './candidate_label.js';
 import { LIMB_NAMES, chosenKey, context, record } from './context.js';
 import { showWords } from './pace_controls.js';
@@ -44,4 +45,5 @@ export function refreshUi(page) {
   const where = c.kind === 'global' ? 'Global stage' : c.kind === 'local' ? `Local stage · ${LIMB_NAMES[c.limb]}` : `One-stage · ${LIMB_NAMES[c.limb]}`;
   const saved = !design.id ? 'not saved yet' : ui.saving ? 'saving…' : 'saved';
   $('status').textContent = `${design.design?.name ?? 'New design'} · ${saved} · ${where}`;
+  showBalance(page);
 }

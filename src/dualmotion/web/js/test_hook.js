@@ -2,8 +2,9 @@
 // snapshot: stage, mode, limb, design id, shadows (count and on-screen
 // polylines), chosen windows, which character is drawn (rest, motion or
 // preview), frame, reference frames, whether it follows the stroke (and the
-// path it walks and the stroke, on screen), the caption, pending requests and
-// unsaved view changes (0 once every edit is acknowledged). Nothing else reads it.
+// path it walks and the stroke, on screen), the caption, pending requests,
+// unsaved view changes (0 once every edit is acknowledged), and the design's
+// balance and its toggle. Nothing else reads it.
 //
 //   installTestHook(page);
 
@@ -45,6 +46,7 @@ function snapshot(page) {
     frame: player.frame, frames: player.frames, playing: player.playing,
     character: !character ? null : character.motion === page.rest ? 'rest' : character.motion === preview ? 'preview' : 'motion',
     mannequin: !!character?.showingMannequin,
+    balance: state.balance !== false, balanceToggle: $('balance').checked,
     timelineGhosts: timeline.count, timelineJunctions: timeline.junctionCount, reference: reference.motion ? reference.motion.frames : 0,
     pending: page.pending + design.busy + (design.cameraState ? 1 : 0), drawing: !!page.session, hint: $('hint').hidden ? '' : $('hint').textContent,
     camera: contextCamera(page, c), canvas: { width: page.view.size.width, height: page.view.size.height },
