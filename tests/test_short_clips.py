@@ -159,7 +159,9 @@ def test_a_limb_found_on_a_short_body_moves_as_its_shadow(db):
     drawn = grafted_candidates(db, body, "left_hand").candidates
     stroke = LOCAL.project(drawn.points[drawn.row_of[target]].astype(float))[0]
     best = query_local(db, "left_hand", stroke, LOCAL, design=body)[0]
-    assert best.window == "14_02@10" and best.distance < 1e-3 and len(best.path) == 86
+    # The stroke traces the ranking's path, before the balance after grafting, which moves the hand a little:
+    # the match is measured on the balanced composite it shows (retrieval/balanced_matches.py).
+    assert best.window == "14_02@10" and best.distance < 1.0 and len(best.path) == 86
     grafted = compose(db, body.with_limb("left_hand", best.window))
     limb = body_paths(grafted, db.profile_of(db.window_index("02_01@0"))).limbs[:, LIMBS.index("left_hand")]
     np.testing.assert_allclose(best.path, limb, atol=1e-4)

@@ -199,7 +199,9 @@ def test_timed_local_equals_brute_force_body_free_and_on_a_body(db, limb):
     for partial in (False, True):
         matches = query_local(db, limb, points, camera, 5, partial, times=seconds)
         assert_same(db, matches, distances(timed(stroke_px, clean, lam), pixels, front, times, lam, partial), 5)
-    body = Design(db.window_ids[int(np.flatnonzero(db.window_frames == db.window_length)[40])])
+    # The ranking's own distances: a balanced design's whole-stroke matches are measured again on the
+    # balanced composite (retrieval/balanced_matches.py, test_grafted.py).
+    body = Design(db.window_ids[int(np.flatnonzero(db.window_frames == db.window_length)[40])], balance=False)
     grafted = grafted_candidates(db, body, limb).candidates
     paths = np.full((db.n_windows, db.window_length, 3), np.nan)
     paths[grafted.original] = grafted.points

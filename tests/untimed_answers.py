@@ -44,7 +44,9 @@ def queries(db):
         view = local_camera(rng.uniform(1.5, 3.5), rng.uniform(-math.pi, math.pi), rng.uniform(-0.3, 0.6), 800, 600)
         hand = view.project(db.limb_trajectories(limb)[int(rng.integers(db.n_windows))].astype(float))[0]
         hand += rng.normal(0, 3, hand.shape)
-        body = Design(db.window_ids[int(np.flatnonzero(db.window_frames == db.window_length)[i * 97])])
+        # As grafted: the answers before strokes had times, and before the balance after grafting.
+        body = Design(db.window_ids[int(np.flatnonzero(db.window_frames == db.window_length)[i * 97])],
+                      balance=False)
         out.append((f"local {limb} {i}", lambda s=hand, c=view, l=limb: query_local(db, l, s, c, 5, False)))
         out.append((f"local {limb} on a body {i}",
                     lambda s=hand, c=view, l=limb, b=body: query_local(db, l, s, c, 5, True, design=b)))

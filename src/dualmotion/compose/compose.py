@@ -31,10 +31,13 @@ def compose(db: Database, design: Design) -> Motion:
     body raises :class:`CompositionError`, as do windows whose chains'
     roles differ from the body's, naming both.
 
-    With a ``follow`` stroke the motion is then bent onto it, with ``balance`` (the default) it
-    stands over its feet as the body did (:mod:`~dualmotion.compose.balance`), and with
+    With ``balance`` (the default) it then stands over its feet as the body did
+    (:mod:`~dualmotion.compose.balance`), with a ``follow`` stroke it is bent onto it, and with
     ``limbs_follow`` each of those limbs is pinned to its stroke (:mod:`~dualmotion.compose.follow`,
-    :mod:`~dualmotion.compose.follow_limb`); :func:`composition` says how far it was bent.
+    :mod:`~dualmotion.compose.follow_limb`); :func:`composition` says how far it was bent. The
+    balance comes before the bend: the bend has the last word on where the centre of mass goes
+    (on the stroke) and pins the planted feet it stands on, so it keeps the balance, where a
+    balance after it would move the centre of mass off the stroke.
 
     >>> db = Database.open_default()                                               # doctest: +SKIP
     >>> motion = compose(db, Design("02_01@0", limbs={"left_hand": "14_02@120"}))  # doctest: +SKIP
@@ -63,9 +66,9 @@ def composition(db: Database, design: Design) -> Composition:
         motion = lifted(motion, floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile)))
     grafted = {limb: [(0, motion.n_frames)] for limb in design.limbs}
     kept = kept_legs(grafted, motion.n_frames)
-    motion, bend = follow_stroke(motion, profile, design.follow, kept)
     if design.balance and design.limbs:
         motion = balanced(motion, body, profile, own_legs(kept, body.fps))
+    motion, bend = follow_stroke(motion, profile, design.follow, kept)
     motion = follow_limbs(motion, profile, design.limbs_follow)
     return Composition(motion, bend)
 

@@ -103,19 +103,20 @@ def design_composition(db, design: SequenceDesign, where: str = "design") -> Com
 
 def finished(db, body: Motion, motion: Motion, profile: SkeletonProfile, design: SequenceDesign,
              where: str = "design") -> Composition:
-    """What follows grafting, in order: ``motion`` (``body``, the joined segments, with ``design``'s limbs
-    grafted) keeps the body's floor contact where a leg is grafted (:mod:`~dualmotion.compose.floor_contact`),
-    is bent onto the stroke it follows, stands over its feet as the body did unless the design says not
-    (:mod:`~dualmotion.compose.balance`: a grafted leg's pieces are the frames it is let go), and has its
-    limbs pinned to theirs. The limb sequence query repeats it for its matches."""
+    """What follows grafting, in order (as :func:`~dualmotion.compose.compose.composition`'s): ``motion``
+    (``body``, the joined segments, with ``design``'s limbs grafted) keeps the body's floor contact where a
+    leg is grafted (:mod:`~dualmotion.compose.floor_contact`), stands over its feet as the body did unless
+    the design says not (:mod:`~dualmotion.compose.balance`: a grafted leg's pieces are the frames it is
+    let go), is bent onto the stroke it follows and has its limbs pinned to theirs. The limb sequence
+    query repeats it for its matches."""
     if FEET & design.limbs.keys():
         motion = lifted(motion, floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile)))
     grafted = {limb: [(at, n) for _, at, n in check_pieces(db, profile, limb, pieces, motion.n_frames, where)]
                for limb, pieces in design.limbs.items()}
     kept = kept_legs(grafted, motion.n_frames)
-    motion, bend = follow_stroke(motion, profile, design.follow, kept)
     if design.balance and design.limbs:
         motion = balanced(motion, body, profile, own_legs(kept, body.fps))
+    motion, bend = follow_stroke(motion, profile, design.follow, kept)
     # A limb's stroke without a span was drawn for the frames its pieces cover, or for all of them.
     spans = {limb: (stretches[0][0], sum(stretches[-1])) for limb, stretches in grafted.items() if stretches}
     motion = follow_limbs(motion, profile, {limb: drawn if drawn.span is not None or limb not in spans

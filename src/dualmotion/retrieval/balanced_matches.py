@@ -73,7 +73,7 @@ def balanced_path(db, design: Design, limb: str, frame: str = "body") -> np.ndar
     key = (frame, limb, design.global_window, placement, tuple(sorted(design.limbs.items())), design.balance)
 
     def build() -> np.ndarray:
-        motion = compose(db, design)
+        motion = compose(db, replace(design, follow=None, limbs_follow={}))  # as the ranking: unbent
         profile = db.profile_of(db.window_index(design.global_window))
         if frame == "world":
             return motion.global_positions()[:, profile.end(limb)]

@@ -30,7 +30,7 @@ cannot be grafted and is left out.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit, prange
@@ -101,7 +101,7 @@ def _build(db, design: Design, limb: str, frame: str) -> Grafted:
         # The body as its other limbs balance it (compose.balance): what a candidate then changes of
         # the balance is its own part, and the matches are composed balanced with it
         # (retrieval.balanced_matches). Lifted already, so the world frame's lift adds nothing more.
-        motion = compose(db, design)
+        motion = compose(db, replace(design, follow=None, limbs_follow={}))  # shadows show motions unbent
     return on_body(db, g, body, motion, limb, frame, bool(FEET & design.limbs.keys()))
 
 
