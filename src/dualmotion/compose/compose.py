@@ -1,10 +1,11 @@
 """Turn a design into one motion: place the body's window, graft the limbs' windows, keep it on the floor,
-bend it onto the strokes it follows."""
+bend it onto the strokes it follows, keep it balanced."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from dualmotion.compose.balance import balanced, own_legs
 from dualmotion.compose.design import FEET, Design
 from dualmotion.compose.floor_contact import floor_lift, lifted, lowest_foot
 from dualmotion.compose.follow import follow_stroke, kept_legs
@@ -30,9 +31,13 @@ def compose(db: Database, design: Design) -> Motion:
     body raises :class:`CompositionError`, as do windows whose chains'
     roles differ from the body's, naming both.
 
-    With a ``follow`` stroke the motion is then bent onto it, and with ``limbs_follow`` each of
-    those limbs is pinned to its stroke (:mod:`~dualmotion.compose.follow`,
-    :mod:`~dualmotion.compose.follow_limb`); :func:`composition` says how far it was bent.
+    With ``balance`` (the default) it then stands over its feet as the body did
+    (:mod:`~dualmotion.compose.balance`), with a ``follow`` stroke it is bent onto it, and with
+    ``limbs_follow`` each of those limbs is pinned to its stroke (:mod:`~dualmotion.compose.follow`,
+    :mod:`~dualmotion.compose.follow_limb`); :func:`composition` says how far it was bent. The
+    balance comes before the bend: the bend has the last word on where the centre of mass goes
+    (on the stroke) and pins the planted feet it stands on, so it keeps the balance, where a
+    balance after it would move the centre of mass off the stroke.
 
     >>> db = Database.open_default()                                               # doctest: +SKIP
     >>> motion = compose(db, Design("02_01@0", limbs={"left_hand": "14_02@120"}))  # doctest: +SKIP
@@ -60,7 +65,10 @@ def composition(db: Database, design: Design) -> Composition:
     if FEET & design.limbs.keys():
         motion = lifted(motion, floor_lift(lowest_foot(motion, profile), lowest_foot(body, profile)))
     grafted = {limb: [(0, motion.n_frames)] for limb in design.limbs}
-    motion, bend = follow_stroke(motion, profile, design.follow, kept_legs(grafted, motion.n_frames))
+    kept = kept_legs(grafted, motion.n_frames)
+    if design.balance and design.limbs:
+        motion = balanced(motion, body, profile, own_legs(kept, body.fps))
+    motion, bend = follow_stroke(motion, profile, design.follow, kept)
     motion = follow_limbs(motion, profile, design.limbs_follow)
     return Composition(motion, bend)
 

@@ -6,6 +6,7 @@
 //
 //   refreshUi(page);
 
+import { showBalance } from './balance_toggle.js';
 import { candidateText } from './candidate_label.js';
 import { LIMB_NAMES, chosenKey, context, record } from './context.js';
 import { showWords } from './pace_controls.js';
@@ -49,6 +50,7 @@ export function refreshUi(page) {
   name.textContent = design.design?.name ?? 'New design';
   name.title = name.textContent;
   $('save-state').textContent = `${saved} · ${where}`;
+  showBalance(page);
 }
 
 /** The shadow hovered or chosen, how far Follow bent it; while other motions for a segment show,

@@ -4,8 +4,8 @@
 // is drawn (rest, motion or preview), frame, timeline ghosts, reference
 // frames, whether it follows the stroke (and the path it walks and the
 // stroke, on screen), the caption, what the search status says, pending
-// requests and unsaved view changes (0 once every edit is acknowledged).
-// Nothing else reads it.
+// requests, unsaved view changes (0 once every edit is acknowledged), and
+// the design's balance and its toggle. Nothing else reads it.
 //
 //   installTestHook(page);
 
@@ -47,6 +47,7 @@ function snapshot(page) {
     frame: player.frame, frames: player.frames, playing: player.playing,
     character: !character ? null : character.motion === page.rest ? 'rest' : character.motion === preview ? 'preview' : 'motion',
     mannequin: !!character?.showingMannequin,
+    balance: state.balance !== false, balanceToggle: $('balance').checked,
     timelineGhosts: timeline.count, timelineJunctions: timeline.junctionCount, reference: reference.motion ? reference.motion.frames : 0,
     search: page.search.message(),
     pending: page.pending + design.busy + (design.cameraState ? 1 : 0), drawing: !!page.session, hint: $('hint').hidden ? '' : $('hint').textContent,
