@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import select
+import signal
 import subprocess
 import sys
 from contextlib import contextmanager
@@ -25,8 +26,11 @@ START_SECONDS = 300  # workers start one after another, each warming up first, o
 @contextmanager
 def server(designs: Path, *args: str):
     """A running ``dualmotion serve --port 0 --designs designs ARGS``: (process, base URL). Killed on exit."""
+    # Ctrl-C as in a terminal, however pytest was started: a job run in the background (`make test &`,
+    # nohup) ignores SIGINT, and a server started from it would inherit that.
     process = subprocess.Popen([str(DUALMOTION), "serve", "--port", "0", "--designs", str(designs), *args],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         ready, _, _ = select.select([process.stdout], [], [], START_SECONDS)
         line = process.stdout.readline() if ready else ""
