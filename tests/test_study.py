@@ -168,6 +168,7 @@ def test_timed_users_get_motions_at_the_pace_they_drew():
     # A small run of the study's pace figures (the report's use 200 strokes): fixed seeds, so the same each time.
     figures = pace_figures(Database.open_default(), strokes=24, seed=3)
     assert figures["slow"] >= 0.8 and figures["fast"] >= 0.8
+    assert figures["slow_drawn"] >= 0.8 and figures["fast_drawn"] >= 0.8  # at the pace drawn, misjudged or not
     assert figures["junctions"] <= 0.15 and figures["junctions_counted"] >= 10
     assert figures["walk_then_run"] >= 0.5
 

@@ -25,7 +25,8 @@ from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.grafted import grafted_candidates
 from dualmotion.retrieval.index import ground_candidates, world_limb_candidates
-from dualmotion.retrieval.sequence import PART, _part_options, query_sequence, timed_parts
+from dualmotion.retrieval.sequence import (PACE_FLOOR, PART, _pace, _part_options, _row, paces_asked,
+                                          query_sequence, timed_parts, transition_costs)
 from dualmotion.retrieval.timing import TIME_WEIGHT, window_times
 from dualmotion.retrieval.turn import heading_of, prefix_heading
 from dualmotion.retrieval.words import matching_windows
@@ -245,6 +246,24 @@ def test_a_timed_sequences_parts_take_their_brute_force_best_at_the_pace_drawn(d
     found = query_sequence(db, points, camera, k=3, times=seconds)
     assert len(found) == 3 and all(len(m.segments) == len(parts) for m in found)
     assert found[0].distance <= found[1].distance <= found[2].distance
+
+
+def test_a_junction_costs_the_change_of_pace_the_stroke_did_not_ask_for(db):
+    # 6 m at 1.4 m/s, then 8 m at 3.5 m/s, cut into 4 parts of 3.5 m.
+    along = np.concatenate([np.linspace(0, 6, 60, endpoint=False), np.linspace(6, 14, 80)])
+    seconds = np.concatenate([along[:60] / 1.4, 6 / 1.4 + (along[60:] - 6) / 3.5])
+    path = np.column_stack([0.01 * along, along])
+    asked = paces_asked(path, seconds, 4)
+    # At 3.5 m a walk each side, at 10.5 m a run; at 7 m the half second before went 0.3 m walking and
+    # 1 m running, the half second after 1.75 m.
+    np.testing.assert_allclose(asked, [1.0, (3.5 + PACE_FLOOR) / (2.6 + PACE_FLOOR), 1.0], rtol=1e-3)
+    options = _part_options(db, timed_parts(np.column_stack([path, seconds]), 4, 0.0)[1], 8)
+    last = np.array([_row(db, o.window) + o.stop - 1 for o in options])
+    first = np.array([_row(db, o.window) for o in options])
+    ratio = np.log(_pace(db, options, last, -1)[:, None] / _pace(db, options, first, 1)[None])
+    # Only the pace term changes: a change the stroke asks for is free, any other costs its log ratio.
+    np.testing.assert_allclose(transition_costs(db, options, options, 2.0) - transition_costs(db, options, options),
+                               np.abs(ratio + math.log(2.0)) - np.abs(ratio), atol=1e-12)
 
 
 # -- action words -----------------------------------------------------------------------------------------

@@ -6,17 +6,18 @@ ground, as the page matches them:
 
 1. **One window, timed.** Strokes over real windows' centre-of-mass paths, half of slow windows
    (walks: a ground speed within ``SLOW`` m/s) and half of fast ones (over ``FAST``), drawn at their pace:
-   the share whose best match moves within ``WITHIN`` (30 %) of the true window's mean speed.
+   the share whose best match moves within ``WITHIN`` (30 %) of the true window's mean speed, and
+   within it of the pace drawn (how far along the path the pen got in how long).
 2. **Sequences, untimed.** Long routes (real windows chained end to end, 8 to 16 m) drawn as
    shapes alone: the share of junctions in the best sequence across which the centre of mass's
    ground speed (over ``PACE_TIME`` each side, as composed) changes by more than ``JUMP`` (1.5×).
 3. **Walk, then run.** A gently curving stroke drawn at 1.4 m/s for 6 m, then 3.5 m/s for 8 m:
    the share of strokes whose best sequence walks the first stretch and runs the second, each
-   within ``WITHIN`` of the speed drawn there (its segments within the stretch, their speeds
-   weighed by their frames).
+   within ``WITHIN`` of the speed drawn there (both measured as progress along the route over
+   time, so what the pen drew before its start or past its end is not counted as either).
 
 >>> pace_figures(Database.open_default(), strokes=20, seed=0)  # doctest: +SKIP
-{'slow': 0.93, 'fast': 0.9, 'junctions': 0.07, 'junctions_counted': 179, 'walk_then_run': 0.94}
+{'slow': 0.93, 'slow_drawn': 0.97, 'slow_drawn_true': 0.94, 'fast': 0.9, ..., 'junctions': 0.07, 'junctions_counted': 179, 'walk_then_run': 0.94}
 """
 
 from __future__ import annotations
@@ -46,8 +47,8 @@ def pace_figures(db, strokes: int = 200, seed: int = 0, noise: NoiseModel = Nois
     figures = {}
     for name, pool in (("slow", slow), ("fast", fast)):
         chosen = rng.choice(pool, min(strokes // 2, len(pool)), replace=False)
-        hits = [_one_window(db, int(w), speeds, rng, noise) for w in chosen]
-        figures[name] = float(np.mean(hits))
+        hits = np.array([_one_window(db, int(w), speeds, rng, noise) for w in chosen])
+        figures[name], figures[f"{name}_drawn"], figures[f"{name}_drawn_true"] = hits.mean(axis=0).tolist()
     jumps = [r for _ in range(strokes // 4) for r in _junction_ratios(db, rng, noise)]
     figures["junctions"] = float(np.mean(np.array(jumps) > JUMP))
     figures["junctions_counted"] = len(jumps)
@@ -62,15 +63,25 @@ def window_speeds(db) -> np.ndarray:
     return length * db.fps / np.maximum(db.window_frames - 1, 1)
 
 
-def _one_window(db, w: int, speeds: np.ndarray, rng, noise: NoiseModel) -> bool:
-    """Whether a timed stroke over window ``w``'s path brings back a match at its pace."""
+def _one_window(db, w: int, speeds: np.ndarray, rng, noise: NoiseModel) -> tuple[bool, bool, bool]:
+    """For a timed stroke over window ``w``'s path: whether its best match goes at the window's pace,
+    whether it goes at the pace drawn (the user's misjudgement of it left out), and whether the pace
+    drawn is the window's (what the user's misjudgement leaves of the first), each within ``WITHIN``."""
     path = db.global_trajectories()[w].astype(float)
     real = np.unique(db.window_rows()[w], return_index=True)[1]  # each frame once
     ground = np.column_stack([path[real, 0], np.zeros(len(real)), path[real, 1]])
     camera = global_camera(ground, ground, rng)
     points, times = draw_timed_stroke(camera.project(ground)[0], db.fps, rng, noise)
     best = query_global(db, points, camera, "ground", k=1, times=times)[0]
-    return abs(best.speed - speeds[w]) <= WITHIN * speeds[w]
+    # The pace drawn: how far along the path the pen got in how long (before or past its ends, along
+    # the line the pen carried on), as the walk-then-run stroke measures it.
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(ground[:, [0, 2]], axis=0), axis=1))])
+    drawn = camera.unproject_to_ground(points)[:, [0, 2]]
+    reached = arc[_nearest(drawn[[0, -1]], ground[:, [0, 2]])]
+    beyond = np.linalg.norm(drawn[[0, -1]] - ground[[0, -1]][:, [0, 2]], axis=1) * [reached[0] == 0, reached[1] == arc[-1]]
+    drawn_pace = (reached[1] - reached[0] + beyond.sum()) / (times[-1] - times[0])
+    def within(speed, truth): return bool(abs(speed - truth) <= WITHIN * truth)
+    return within(best.speed, speeds[w]), within(best.speed, drawn_pace), within(drawn_pace, speeds[w])
 
 
 def _junction_ratios(db, rng, noise: NoiseModel) -> list[float]:
@@ -115,9 +126,11 @@ def _route(db, metres: float, rng) -> np.ndarray:
 
 
 def _walk_then_run(db, rng, noise: NoiseModel) -> bool:
-    """Whether the best sequence for a walk-then-run stroke goes within ``WITHIN`` of the speed the
-    stroke was drawn at (the user's pace noise included) on each stretch, by its segments wholly
-    within it."""
+    """Whether the best sequence for a walk-then-run stroke goes within ``WITHIN`` of the pace the
+    stroke was drawn at (the user's pace noise included) on each stretch of the route: both paces
+    measured alike, how far along the route the pen, or the character, got in how long while on it
+    (what the pen drew before the route's start or past its end, and the hand's wobble, are not
+    distance covered)."""
     (walk, walked), (run, ran) = WALK, RUN
     steps = np.concatenate([np.full(round(walked / walk * db.fps), walk), np.full(round(ran / run * db.fps), run)])
     along = np.concatenate([[0.0], np.cumsum(steps / db.fps)])
@@ -125,25 +138,26 @@ def _walk_then_run(db, rng, noise: NoiseModel) -> bool:
     camera = global_camera(route, route, rng)
     points, times = draw_timed_stroke(camera.project(route)[0], db.fps, rng, noise)
     best = query_sequence(db, points, camera, k=1, times=times)[0]
-    # The pace drawn on each stretch: how far along the route the pen got in how long (the wobble of
-    # the hand is not distance covered).
-    reached = along[_nearest(camera.unproject_to_ground(points)[:, [0, 2]], route[:, [0, 2]])]
-    mark = int(np.searchsorted(reached, walked))
-    paces = ((reached[mark] - reached[0]) / (times[mark] - times[0]),
-             (reached[-1] - reached[mark]) / (times[-1] - times[mark]))
-    # Where each segment starts and ends along the route, by its centre of mass on the ground.
+    drawn = along[_nearest(camera.unproject_to_ground(points)[:, [0, 2]], route[:, [0, 2]])]
     motion = compose_sequence(db, best.segments)
     ground = centre_of_mass(motion.global_positions(), motion_profile(db, motion))[:, [0, 2]]
-    ends = np.cumsum([s.stop - s.start for s in best.segments])
-    place = along[_nearest(ground[np.minimum(np.concatenate([[0], ends]), len(ground) - 1)], route[:, [0, 2]])]
-    frames = np.diff(np.concatenate([[0], ends]))
-    verdicts = []
-    for stretch, pace in zip((place[1:] <= walked, place[:-1] >= walked), paces):
-        if not stretch.any():
-            return False
-        speed = np.average(np.array(best.speeds)[stretch], weights=frames[stretch])
-        verdicts.append(abs(speed - pace) <= WITHIN * pace)
-    return all(verdicts)
+    went = along[_nearest(ground, route[:, [0, 2]])]
+    frames = np.arange(len(went)) / db.fps
+    return all(abs(_pace_on(went, frames, *stretch) - pace) <= WITHIN * pace
+               for stretch, pace in zip(((0.0, walked), (walked, along[-1])),
+                                        (_pace_on(drawn, times, 0.0, walked), _pace_on(drawn, times, walked, along[-1]))))
+
+
+def _pace_on(reached: np.ndarray, seconds: np.ndarray, start: float, stop: float) -> float:
+    """How fast something got along a route from ``start`` to ``stop`` metres (or as far as it got),
+    ``reached`` metres along it at ``seconds``: from its last time at ``start`` or before to its first
+    at ``stop`` or beyond; 0 if it never got past ``start``."""
+    progress = np.maximum.accumulate(reached)
+    first = max(int(np.searchsorted(progress, start, side="right")) - 1, 0)
+    last = min(int(np.searchsorted(progress, stop, side="left")), len(progress) - 1)
+    if last <= first:
+        return 0.0
+    return float((progress[last] - progress[first]) / (seconds[last] - seconds[first]))
 
 
 def _nearest(points: np.ndarray, path: np.ndarray) -> np.ndarray:

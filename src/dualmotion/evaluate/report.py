@@ -185,7 +185,10 @@ def _pace(figures: dict) -> str:
         "## Pace", "",
         _prose(pace.__doc__), "",
         f"- One window, timed: the best match within 30 % of the true pace for {figures['slow']:.0%} of the slow "
-        f"windows' strokes and {figures['fast']:.0%} of the fast ones'.",
+        f"windows' strokes and {figures['fast']:.0%} of the fast ones'; within 30 % of the pace drawn for "
+        f"{figures['slow_drawn']:.0%} and {figures['fast_drawn']:.0%}. What limits the first: the users drew "
+        f"within 30 % of the true pace in {figures['slow_drawn_true']:.0%} and {figures['fast_drawn_true']:.0%} "
+        f"of those strokes (their misjudgement of it, the noise model's `pace_sd` and `time_wobble`).",
         f"- Sequences, untimed: {figures['junctions']:.0%} of {figures['junctions_counted']} junctions change the "
         f"speed by more than 1.5×.",
         f"- Walk, then run: {figures['walk_then_run']:.0%} of the strokes' best sequences walk, then run, each "

@@ -14,7 +14,9 @@ as motion matching measures it (the end effectors relative to the centre
 of mass in the body frame, their velocities and the centre of mass's, one
 frame each side), how much the pace changes (the log ratio of the centre
 of mass's ground speed over ``PACE_TIME`` each side, ``PACE_METRES`` a
-unit: a walk stays a walk unless the stroke asks for more), and how far the
+unit: a walk stays a walk unless the stroke asks for more, and a timed
+stroke asks for the change of its own pace across the junction,
+:func:`paces_asked`), and how far the
 following segment starts from where the one before would be a frame later,
 on the ground and in heading (:func:`transition_costs`). What is left of the
 jump is blended away where the segments are joined
@@ -138,7 +140,8 @@ def query_sequence(db, points_px: np.ndarray, camera: Camera, k: int = 5, partia
     drawn = path if seconds is None else np.column_stack([path, seconds])
     parts = timed_parts(drawn, n, lam)
     options = [_part_options(db, part, candidates, lam, allowed) for part in parts]
-    ranked, bound = _k_best(db, options, k, candidates, [part[0, :2] for part in parts])
+    asked = np.ones(n - 1) if seconds is None else paces_asked(path, seconds, n)
+    ranked, bound = _k_best(db, options, k, candidates, [part[0, :2] for part in parts], asked)
     return _sequence_matches(db, options, ranked, bound, camera)
 
 
@@ -165,6 +168,19 @@ def part_count(path: np.ndarray, seconds: np.ndarray | None, window_seconds: flo
             break
         n += 1
     return n
+
+
+def paces_asked(path: np.ndarray, seconds: np.ndarray, n: int) -> np.ndarray:
+    """``(n - 1,)`` at each junction of a stroke cut into ``n`` parts, how much faster the pen went over
+    ``PACE_TIME`` after it than before (ground speeds plus ``PACE_FLOOR``, as :func:`_pace`
+    measures a segment's): the change of pace the stroke asks for there."""
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    at = np.interp(np.linspace(0.0, arc[-1], n + 1)[1:-1], arc, seconds)
+    def speed(start, stop):  # the stroke's mean ground speed between two times, within its own
+        start, stop = np.maximum(start, seconds[0]), np.minimum(stop, seconds[-1])
+        covered = np.interp(stop, seconds, arc) - np.interp(start, seconds, arc)
+        return covered / np.maximum(stop - start, 1e-9) + PACE_FLOOR
+    return speed(at, at + PACE_TIME) / speed(at - PACE_TIME, at)
 
 
 def _parts(path: np.ndarray, n: int) -> list[np.ndarray]:
@@ -212,18 +228,20 @@ def _frame_arcs(db, windows: np.ndarray) -> list[np.ndarray]:
     return arcs
 
 
-def transition_costs(db, previous: list[_Option], following: list[_Option]) -> np.ndarray:
+def transition_costs(db, previous: list[_Option], following: list[_Option], asked: float = 1.0) -> np.ndarray:
     """Metres ``(len(previous), len(following))``: for each pair, the RMS difference between the pose
     ending the first and the pose starting the second (end effectors relative to the centre of mass in
     the body frame, their velocities and the centre of mass's in the body frame, velocities as offsets
-    over ``VELOCITY_TIME``), plus the change of pace (``PACE_METRES`` per unit of log speed ratio), plus
-    how far, placed, the second starts from where the first would be one frame later, on the ground and
-    in heading (``HEADING_METRES`` a radian)."""
+    over ``VELOCITY_TIME``), plus the change of pace other than the ``asked`` one (the second's speed over
+    the first's, :func:`paces_asked`; ``PACE_METRES`` per unit of log ratio), plus how far, placed, the
+    second starts from where the first would be one frame later, on the ground and in heading
+    (``HEADING_METRES`` a radian)."""
     last = np.array([_row(db, o.window) + o.stop - 1 for o in previous])
     first = np.array([_row(db, o.window) for o in following])
     ends, starts = _features(db, last, -1), _features(db, first, 1)
     pose = np.sqrt(np.mean((ends[:, None] - starts[None]) ** 2, axis=2))
-    pace = np.abs(np.log(_pace(db, previous, last, -1)[:, None] / _pace(db, following, first, 1)[None]))
+    pace = np.abs(np.log(_pace(db, previous, last, -1)[:, None] / _pace(db, following, first, 1)[None])
+                  + math.log(asked))
     (end, end_heading), (start, start_heading) = _placed(db, previous, last, 1), _placed(db, following, first, 0)
     gap = np.linalg.norm(end[:, None] - start[None], axis=2)
     turn = np.abs((end_heading[:, None] - start_heading[None] + np.pi) % (2 * np.pi) - np.pi)
@@ -273,12 +291,13 @@ def _features(db, rows: np.ndarray, side: int) -> np.ndarray:
     return np.hstack([limbs.reshape(len(rows), -1), scale * step.reshape(len(rows), -1), scale * com_step])
 
 
-def _k_best(db, options: list[list[_Option]], k: int, candidates: int,
-            starts: list[np.ndarray]) -> tuple[list[tuple[float, list[int]]], float]:
+def _k_best(db, options: list[list[_Option]], k: int, candidates: int, starts: list[np.ndarray],
+            asked: np.ndarray) -> tuple[list[tuple[float, list[int]]], float]:
     """The ``k`` cheapest choices of one option per part (cost, option per part), and the bound below
-    which they are exact (module docstring); ``starts`` are the parts' first points on the ground."""
+    which they are exact (module docstring); ``starts`` are the parts' first points on the ground,
+    ``asked`` the change of pace the stroke asks for at each junction."""
     distances = [np.array([o.distance for o in part]) for part in options]
-    transitions = [transition_costs(db, a, b) for a, b in zip(options, options[1:])]
+    transitions = [transition_costs(db, a, b, float(r)) for a, b, r in zip(options, options[1:], asked)]
     full = [len(p) == candidates for p in options]
     enter = [_into_any(db, a, start) for a, start in zip(options, starts[1:])]
     leave = [_out_of_any(db, b) for b in options[1:]]
