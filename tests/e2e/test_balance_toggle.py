@@ -16,6 +16,7 @@ FEET = ["49_22@40", "14_27@400", "29_04@220", "14_33@10", "09_12@330", "01_03@30
 
 def test_the_balance_toggle_is_the_designs_and_everything_follows_it(browser, server):
     page = open_app(browser, server.url + "?mode=two-stage", DESKTOP)
+    page.get_by_test_id("follow").uncheck()  # the motion as chosen, not bent onto the stroke, as api/compose gives it
     assert page.get_by_test_id("balance").is_disabled()  # nothing to balance before a body
     mouse_stroke(page, path_stroke(state(page)["camera"]))
     s = wait_for(page, "s.chosen.global !== null && s.pending === 0")

@@ -41,10 +41,20 @@ def path_length(points) -> float:
 
 def lonely(paths: list, index: int, avoid: list | None = None) -> list[float]:
     """The point of ``paths[index]`` farthest from the other paths and from ``avoid`` (the applied path)."""
+    return _apart(paths, index, avoid)[0]
+
+
+def loneliest(paths: list) -> int:
+    """Of the shadows after the first, the one a click can pick most surely: two shadows may differ only
+    in a last piece that hardly moves the limb."""
+    return max(range(1, len(paths)), key=lambda i: _apart(paths, i)[1])
+
+
+def _apart(paths: list, index: int, avoid: list | None = None) -> tuple[list[float], float]:
     others = [p for i, p in enumerate(paths) if i != index and p] + ([avoid] if avoid else [])
     candidates = np.asarray(paths[index], float)
     score = [min(distance_to(o, c) for o in others) for c in candidates]
-    return candidates[int(np.argmax(score))].tolist()
+    return candidates[int(np.argmax(score))].tolist(), float(max(score))
 
 
 def test_a_long_path_shows_five_sequence_shadows_while_drawing_and_applies_the_best(session, server):
@@ -194,7 +204,7 @@ def test_a_hand_drawn_in_the_local_stage_is_grafted_over_the_whole_sequence(sess
     s = wait_for(page, "s.sequence.limbs.left_hand !== undefined && s.shadows === 5")
     assert s["sequence"]["segments"] == facts["extended"]
     assert json.loads(s["shadowWindows"][0]) == s["sequence"]["limbs"]["left_hand"]  # the best, applied
-    pick = 1
+    pick = loneliest(s["shadowPaths"])
     click_canvas(page, lonely(s["shadowPaths"], pick))
     s = wait_for(page, f"JSON.stringify(s.sequence.limbs.left_hand) === {json.dumps(s['shadowWindows'][pick])}")
     saved = design(server, page)["state"]["sequence"]
