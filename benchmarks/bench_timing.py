@@ -44,7 +44,9 @@ def kinds(db, rng) -> dict:
     """Per kind of query, ``(strokes, query)``: each stroke ``(points, times, camera)``, and the query
     taking ``(points, camera, times)``."""
     fps = db.fps
-    body = Design(db.window_ids[int(np.flatnonzero(db.window_frames == db.window_length)[1234])])
+    # Unbalanced: a balanced design's whole-stroke matches are composed balanced once each and kept, so
+    # whichever of a stroke's two queries ran first would pay for both (bench_balance measures that).
+    body = Design(db.window_ids[int(np.flatnonzero(db.window_frames == db.window_length)[1234])], balance=False)
     routes = [stroke_of(long_route(db, 10, rng), rng) for _ in range(SEQUENCES)]
     design = SequenceDesign(tuple(query_sequence(db, *routes[0], k=1)[0].segments))
     timed_strokes = lambda made, step=1: [(p, times_of(p, fps, rng, step), c) for p, c in made]
