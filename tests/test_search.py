@@ -20,7 +20,7 @@ from dualmotion.retrieval.bounds import CHUNKS, SLACK, path_within
 from dualmotion.retrieval.frechet import frechet, frechet_reference, frechet_squared
 from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.index import ground_candidates
-from dualmotion.sketch.stroke import clean_stroke, resample
+from dualmotion.sketch.stroke import clean_stroke, resample, resample_by
 from dualmotion.retrieval.turn import heading_of, prefix_heading
 
 N = 64
@@ -227,22 +227,27 @@ def test_kernel_distances_are_the_papers_recurrence(db):
         assert frechet_reference(resample(stroke_px, N), curve) == pytest.approx(m.distance, rel=1e-12)
 
 
+@pytest.mark.parametrize("timed", [False, True])
 @pytest.mark.parametrize("partial", [False, True])
-def test_path_within_never_drops_a_candidate_within_its_distance(partial):
+def test_path_within_never_drops_a_candidate_within_its_distance(partial, timed):
     # The test read off a candidate's projected points before its curve is made: random walks,
-    # loops and paths doubling back, against the curve itself, its beginnings, and noisy copies.
+    # loops and paths doubling back, against the curve itself, its beginnings, and noisy copies;
+    # timed, each frame's time (at an uneven pace) a third coordinate, the stroke's off by noise too.
     rng = np.random.default_rng(11)
     t = np.linspace(0, 1, 100)[:, None]
-    boxes = np.empty((CHUNKS, 4))
+    boxes = np.empty((CHUNKS, 6))
     tight = 0
     for trial in range(600):
         size = rng.uniform(20, 200)
         pixels = [np.cumsum(rng.normal(0, size / 30, (100, 2)), axis=0),
                   size * np.hstack([np.cos(6 * t + rng.uniform()), np.sin(6 * t)]),
                   size * np.hstack([np.sin(np.pi * t), t * rng.uniform(-1, 1)])][trial % 3]
-        curve = resample(pixels, N)
+        if timed:
+            pixels = np.hstack([pixels, np.cumsum(rng.uniform(0, size / 50, (100, 1)), axis=0)])
+        curve = resample_by(pixels, N, 2)
         start = curve[: rng.integers(2, N + 1)] if trial % 2 else curve
-        stroke = resample(start + rng.normal(0, rng.uniform(0, size / 5), start.shape) * (trial % 5 > 0), N)
+        noisy = start + rng.normal(0, rng.uniform(0, size / 5), start.shape) * (trial % 5 > 0)
+        stroke = resample_by(noisy, N, 2)
         exact = frechet_squared(stroke, curve, np.inf, partial)
         # With the slack the limit is widened by (the search's summary): rounding never drops the curve.
         slack = SLACK * (1 + np.abs(stroke).max())

@@ -18,6 +18,9 @@ coupling must pair:
   in its box, taken in order (:func:`path_within`): the curve is a tenth of
   the work it saves, and on one body, where every head path rides the same
   torso and hundreds of windows pass the other bounds, it leaves a few dozen;
+  a ground window's curve the same way, before its distance (a partial
+  stroke turned on the ground has few other bounds); each box spanning its
+  frames' times too for a timed stroke;
 - for a timed stroke (:mod:`dualmotion.retrieval.timing`), the last points'
   times too: the stroke's last point at its time against the window's last
   frame at its duration (full mode), or against none later than its
@@ -130,8 +133,9 @@ def turned_prefix_bound(path, f, summary) -> float:
 
 @njit(cache=True)
 def path_within(pixels, stroke, limit, slack, boxes) -> bool:
-    """Whether a projected candidate may lie within ``limit`` (squared) of the stroke, from its canvas
-    points ``pixels (P, 2)`` before its curve is made (False proves it does not).
+    """Whether a candidate may lie within ``limit`` (squared) of the stroke, from its canvas points
+    ``pixels (P, 2)`` before its curve is made, or from a ground candidate's curve (False proves it
+    does not).
 
     Every point of the curve lies on a segment between two frames, so in that segment's box, the
     curve's points in order; a coupling pairs each stroke point with a curve point on a segment no
@@ -143,30 +147,36 @@ def path_within(pixels, stroke, limit, slack, boxes) -> bool:
     caller's scratch), a looser test that is cheaper to fail: it goes first, and the segments' pass
     skips every run whose box is out of reach. The limit is widened by ``slack`` (the summary's), as
     every bound is shrunk by it.
+
+    A timed stroke's points (``(n, 3)``) and the candidate's (``pixels (P, 3)``, stamped) carry their
+    scaled times, which only grow along either: a segment's or a run's box then spans the times of its
+    first and last frame too, and a stroke point must reach it in time as well as on the canvas.
     """
     reach = (math.sqrt(limit) + slack) ** 2
     last = pixels.shape[0] - 1
+    timed = stroke.shape[1] > 2
     runs = CHUNKS if last >= CHUNKS else 0  # too few frames for runs: the segments alone
     for c in range(runs):
         x0, y0, x1, y1 = np.inf, np.inf, -np.inf, -np.inf
-        for t in range(c * last // runs, (c + 1) * last // runs + 1):
+        first, final = c * last // runs, (c + 1) * last // runs
+        for t in range(first, final + 1):
             x0, x1 = min(x0, pixels[t, 0]), max(x1, pixels[t, 0])
             y0, y1 = min(y0, pixels[t, 1]), max(y1, pixels[t, 1])
         boxes[c, 0], boxes[c, 1], boxes[c, 2], boxes[c, 3] = x0, y0, x1, y1
+        boxes[c, 4], boxes[c, 5] = (pixels[first, 2], pixels[final, 2]) if timed else (0.0, 0.0)
     run = 0
     for i in range(stroke.shape[0] if runs else 0):
-        while _to_box(stroke[i, 0], stroke[i, 1], boxes[run, 0], boxes[run, 1], boxes[run, 2], boxes[run, 3]) > reach:
+        while _to_run(stroke, i, timed, boxes, run) > reach:
             run += 1
             if i == 0 or run == runs:
                 return False
     # Segment j is in run c while j < (c + 1) * last // runs (its two frames both are).
     segment, run = 0, 0
     for i in range(stroke.shape[0]):
-        while _to_segment_box(stroke[i, 0], stroke[i, 1], pixels, segment) > reach:
+        while _to_segment_box(stroke, i, timed, pixels, segment) > reach:
             if i == 0:
                 return False
-            if runs and _to_box(stroke[i, 0], stroke[i, 1], boxes[run, 0], boxes[run, 1], boxes[run, 2],
-                                boxes[run, 3]) > reach:
+            if runs and _to_run(stroke, i, timed, boxes, run) > reach:
                 segment = (run + 1) * last // runs  # none of the run's segments is in reach
             else:
                 segment += 1
@@ -178,12 +188,27 @@ def path_within(pixels, stroke, limit, slack, boxes) -> bool:
 
 
 @njit(cache=True)
-def _to_segment_box(px, py, pixels, j):
-    """Squared distance from ``(px, py)`` to the box of the segment from ``pixels[j]`` to ``pixels[j + 1]``
-    (the point itself for a path of one point)."""
+def _to_segment_box(stroke, i, timed, pixels, j):
+    """Squared distance from stroke point ``i`` to the box of the segment from ``pixels[j]`` to
+    ``pixels[j + 1]`` (the point itself for a path of one point), its time span too when ``timed``."""
     k = min(j + 1, pixels.shape[0] - 1)
     ax, ay, bx, by = pixels[j, 0], pixels[j, 1], pixels[k, 0], pixels[k, 1]
-    return _to_box(px, py, min(ax, bx), min(ay, by), max(ax, bx), max(ay, by))
+    d = _to_box(stroke[i, 0], stroke[i, 1], min(ax, bx), min(ay, by), max(ax, bx), max(ay, by))
+    return d + _outside(stroke[i, 2], pixels[j, 2], pixels[k, 2]) if timed else d
+
+
+@njit(cache=True)
+def _to_run(stroke, i, timed, boxes, c):
+    """Squared distance from stroke point ``i`` to run ``c``'s box (``boxes[c]``: x0, y0, x1, y1, and
+    the run's first and last time)."""
+    d = _to_box(stroke[i, 0], stroke[i, 1], boxes[c, 0], boxes[c, 1], boxes[c, 2], boxes[c, 3])
+    return d + _outside(stroke[i, 2], boxes[c, 4], boxes[c, 5]) if timed else d
+
+
+@njit(cache=True)
+def _outside(t, t0, t1):
+    """Squared: how far ``t`` lies outside ``[t0, t1]``."""
+    return max(max(t0 - t, t - t1), 0.0) ** 2
 
 
 @njit(cache=True)

@@ -12,8 +12,10 @@ window. The search
    increasing bound (in leaf order when they are very many): the first
    one at a time, the rest in rounds spread over the cores.
 
-Before a candidate's curve is made, its projected points bound it once more
-(:func:`~dualmotion.retrieval.bounds.path_within`). A round couples each
+Before a candidate's distance is computed, its points bound it once more
+(:func:`~dualmotion.retrieval.bounds.path_within`: a projected candidate's
+canvas points before its curve is made, a ground candidate's curve), in time
+as well for a timed stroke. A round couples each
 candidate with the stroke at the same pace: that
 coupling's longest leash is an upper bound, so the k-th smallest of them
 lowers the limit before the exact distances; each recurrence then computes
@@ -254,9 +256,10 @@ def _curves(points, times, lam, rows, project, query, stroke, summary, partial, 
 @njit(cache=True)
 def _curve_within(points, times, lam, row, project, query, stroke, slack, limit, scratch) -> bool:
     """Candidate ``row``'s curve into ``scratch``'s (timed when the stroke is); False if it has none
-    (behind the eye) or its projected points already show it beyond ``limit``
-    (:func:`~dualmotion.retrieval.bounds.path_within`: cheaper than the curve's resampling and
-    distance it saves)."""
+    (behind the eye) or its points already show it beyond ``limit``
+    (:func:`~dualmotion.retrieval.bounds.path_within`: cheaper than the distance it saves, and a
+    projected candidate's curve resampling too; a ground candidate is resampled already, and
+    tested as its curve)."""
     pixels, cumulative, boxes, curve, _ = scratch
     timed = stroke.shape[1] > 2
     if not project:
@@ -265,11 +268,13 @@ def _curve_within(points, times, lam, row, project, query, stroke, slack, limit,
         ground_curve(points, row, query, curve)
         if timed:
             stamp(times, row, lam, curve)
-        return True
-    if not project_path(points, row, query, pixels) or not path_within(pixels, stroke, limit, slack, boxes):
+        return path_within(curve, stroke, limit, slack, boxes)
+    if not project_path(points, row, query, pixels):
         return False
     if timed:
         stamp(times, row, lam, pixels)
+    if not path_within(pixels, stroke, limit, slack, boxes):
+        return False
     arc_lengths(pixels, cumulative)
     resample_along(pixels, cumulative, curve)
     return True
@@ -282,7 +287,7 @@ def _scratch(points, shape):
     curve, Fréchet's two rows."""
     length = points.shape[1]
     n, dims = shape
-    return (np.empty((length, dims)), np.empty(length), np.empty((CHUNKS, 4)), np.empty((n, dims)),
+    return (np.empty((length, dims)), np.empty(length), np.empty((CHUNKS, 6)), np.empty((n, dims)),
             np.empty((2, n)))
 
 
