@@ -5,8 +5,10 @@ chained end to end) through a random camera with the slow wobble and jitter of a
 timed at the path's own frames, the whole stroke drawn up to a fifth too slow or too fast. Each
 stroke is queried untimed and timed, one after the other, so both see the same machine; the
 ratio of their medians is the cost of the timing (target: at most 1.3). A timed long stroke is cut
-into more parts where it is drawn slowly (no part lasts more than 0.9 of a window), so a sequence
-is also timed part by part: the same parts searched untimed and timed.
+into more parts where it is drawn slowly (no part lasts longer than a window), and a sequence's cost
+(its parts' searches, the bound's nearest poses at each junction, its five best composed) grows with
+its parts: so a sequence is also timed per part of it, and part by part, the same parts searched
+untimed and timed.
 """
 
 from __future__ import annotations
@@ -86,6 +88,24 @@ def _parts_of(db, strokes) -> list:
     return out
 
 
+def _per_part(db, strokes, untimed: list, with_times: list) -> dict:
+    """A whole sequence's cost per part it was cut into, untimed and timed (medians over the strokes),
+    printed as a row."""
+    parts = {False: [], True: []}
+    for points, seconds, camera in strokes:
+        stroke, seconds = clean_timed_stroke(points, seconds)
+        path = camera.unproject_to_ground(stroke)[:, [0, 2]]
+        for is_timed in parts:
+            parts[is_timed].append(part_count(path, seconds if is_timed else None, db.window_length / db.fps))
+    row = {"untimed_parts": int(sum(parts[False])), "timed_parts": int(sum(parts[True])),
+           "untimed_p50_ms": float(np.median(np.array(untimed) / parts[False])),
+           "timed_p50_ms": float(np.median(np.array(with_times) / parts[True]))}
+    row["ratio"] = row["timed_p50_ms"] / row["untimed_p50_ms"]
+    print(f"{'  per part of it':<22} {row['untimed_parts']:>3}/{row['timed_parts']:<3} {row['untimed_p50_ms']:>9.2f} ms "
+          f"{row['timed_p50_ms']:>7.2f} ms {row['ratio']:>6.2f}   (parts untimed/timed)", flush=True)
+    return row
+
+
 def run(out_dir: Path) -> None:
     db = Database.open_default()
     rng = np.random.default_rng(18)
@@ -104,4 +124,6 @@ def run(out_dir: Path) -> None:
         figures[kind] = row
         print(f"{kind:<22} {len(strokes):>7} {row['untimed_p50_ms']:>9.2f} ms {row['timed_p50_ms']:>7.2f} ms "
               f"{row['ratio']:>6.2f} {row['timed_p95_ms']:>7.2f} ms", flush=True)
+        if kind == "sequence, 10 s":
+            figures["sequence, per part of it"] = _per_part(db, strokes, untimed, with_times)
     (out_dir / "timing.json").write_text(json.dumps(figures, indent=2))

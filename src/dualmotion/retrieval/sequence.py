@@ -73,7 +73,10 @@ from dualmotion.sketch.camera import Camera
 from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke, resample_by
 
 PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's window covers about that
-PART_TIME = 0.9  # of a window's duration, the most a timed stroke's part may last
+# Of a window's duration, the most a timed stroke's part may last: a longer part has no window that
+# lasts as long as the pen did. (0.9 cut 10 % more parts, each junction costing its bound and
+# compositions, and walked then ran no more often: 80 %/94 %, seeds 0/1, either way.)
+PART_TIME = 1.0
 MAX_PARTS = 50  # a design is at most a minute long: 200 m is a minute of running
 CANDIDATES = 32  # windows kept per part: enough that one keeps the pace of its neighbours
 SHORTEST = 10  # frames: a segment is at least this long (a third of a second)
