@@ -11,6 +11,7 @@ input is refused naming what is wrong.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -24,7 +25,7 @@ from dualmotion.compose.follow import DrawnStroke
 from dualmotion.compose.sequence import Segment
 from dualmotion.compose.sequence_design import SequenceDesign, design_composition
 from dualmotion.io import parse_bvh, read_bvh
-from dualmotion.sketch import local_camera
+from dualmotion.sketch import Camera, local_camera
 
 WINDOW = "16_13@10"  # a walk veering right
 SEGMENTS = (Segment("16_15", 0, 90, {"translation": [0.0, 0.0, 0.0], "yaw": 0.0}),
@@ -77,6 +78,48 @@ def test_the_cli_bends_a_window_and_a_sequence_design_onto_a_stroke(db, stroke, 
     np.testing.assert_allclose(read_bvh(tmp_path / "long.bvh").global_positions(), bent.global_positions(), atol=1e-4)
     assert distance_to_stroke(bent, db.profiles[0], points, camera) <= 0.03
     capsys.readouterr()
+
+
+def test_a_design_file_carries_the_strokes_it_follows_as_the_http_api_does(db, sequence_stroke, tmp_path, capsys):
+    # A sequence design's "follow" and "limbs_follow" (as POST /api/compose/sequence takes them) bend it
+    # from the file alone; --follow takes the place of the file's own.
+    points, camera = sequence_stroke
+    follow = {"points": points.tolist(), "camera": camera.to_json()}
+    design = tmp_path / "design.json"
+    design.write_text(json.dumps({**SequenceDesign(SEGMENTS).to_json(), "follow": follow}))
+    assert main(["compose", "--design", str(design), "-o", str(tmp_path / "own.bvh")]) == 0
+    bent = design_composition(db, SequenceDesign(SEGMENTS, follow=DrawnStroke(points, camera))).motion
+    np.testing.assert_allclose(read_bvh(tmp_path / "own.bvh").global_positions(), bent.global_positions(), atol=1e-4)
+
+    straight = stroke_file(tmp_path / "straight.json", camera.project(np.c_[
+        np.zeros(2), np.zeros(2), [0.0, 5.0]] + camera.unproject_to_ground(points[:1]))[0], camera, times=False)
+    assert main(["compose", "--design", str(design), "--follow", straight, "-o", str(tmp_path / "given.bvh")]) == 0
+    given = design_composition(db, SequenceDesign(SEGMENTS, follow=DrawnStroke(*_stroke_of(straight)))).motion
+    np.testing.assert_allclose(read_bvh(tmp_path / "given.bvh").global_positions(), given.global_positions(),
+                               atol=1e-4)
+
+    hand = {"points": [[300.0, 200.0], [420.0, 260.0], [500.0, 240.0]], "camera": LOCAL.to_json(), "span": [20, 80]}
+    design.write_text(json.dumps({**SequenceDesign(SEGMENTS).to_json(), "limbs_follow": {"left_hand": hand}}))
+    assert main(["compose", "--design", str(design), "-o", str(tmp_path / "hand.bvh")]) == 0
+    pinned = design_composition(db, SequenceDesign(SEGMENTS, limbs_follow={"left_hand": DrawnStroke(
+        np.array(hand["points"]), LOCAL, (20, 80))})).motion
+    np.testing.assert_allclose(read_bvh(tmp_path / "hand.bvh").global_positions(), pinned.global_positions(),
+                               atol=1e-4)
+    capsys.readouterr()
+    for bad, words in (({"follow": {"camera": camera.to_json()}}, '"follow": a stroke to follow needs "points"'),
+                       ({"follow": [1, 2]}, '"follow": a stroke is a JSON object'),
+                       ({"limbs_follow": {"tail": hand}}, '"limbs_follow": '),
+                       ({"limbs_follow": {"left_hand": {**hand, "span": [5]}}}, '"span" is [first, stop)'),
+                       ({"limbs_follow": ["left_hand"]}, '"limbs_follow" maps a limb')):
+        design.write_text(json.dumps({**SequenceDesign(SEGMENTS).to_json(), **bad}))
+        assert main(["compose", "--design", str(design), "-o", str(tmp_path / "bad.bvh")]) == 1
+        assert words in capsys.readouterr().err, bad
+    assert not (tmp_path / "bad.bvh").exists()
+
+
+def _stroke_of(path):
+    data = json.loads(Path(path).read_text())
+    return np.array(data["points"], float), Camera.from_json(data["camera"])
 
 
 def test_the_cli_says_when_a_motion_was_bent_less_than_asked_and_refuses_bad_strokes(db, stroke, tmp_path, capsys):

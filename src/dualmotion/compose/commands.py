@@ -10,11 +10,12 @@ from pathlib import Path
 from dualmotion.compose.compose import composition
 from dualmotion.compose.design import Design, require_limb
 from dualmotion.compose.follow import DrawnStroke
-from dualmotion.compose.sequence_design import design_composition, load_sequence_design
+from dualmotion.compose.sequence_design import design_composition, read_sequence_design
 from dualmotion.database import LIMBS, open_database
 from dualmotion.errors import CompositionError, StrokeError
+from dualmotion.io.json_file import read_json
 from dualmotion.io.save import output_writer
-from dualmotion.retrieval.commands import load_stroke
+from dualmotion.retrieval.commands import load_stroke, stroke_fields
 
 
 def register(subparsers) -> None:
@@ -31,7 +32,9 @@ def register(subparsers) -> None:
                         help='instead of --global: a sequence of clip segments, {"segments": [{"clip", "start", '
                              '"stop", "placement"}, ...], "limbs": {LIMB: [{"window", "at", "frames"?}, ...]}}, '
                              'as dualmotion query --sequence prints them (limb pieces graft a window\'s limb '
-                             'onto design frames at .. at + frames - 1)')
+                             'onto design frames at .. at + frames - 1); the strokes it follows, as the HTTP API '
+                             'takes them, "follow": {"points", "camera"} and "limbs_follow": {LIMB: {"points", '
+                             '"camera", "span"?}}, bend it (--follow and --follow-limb take their place)')
     for limb in LIMBS:
         parser.add_argument(f"--{limb.replace('_', '-')}", dest=limb, metavar="CLIP@START",
                             help=f"the window whose {limb.replace('_', ' ')} chain replaces the body's")
@@ -62,7 +65,13 @@ def run(args: argparse.Namespace) -> None:
     limbs_follow = dict(_limb_stroke(given) for given in args.follow_limbs)
     db = open_database(args.db)
     if args.design is not None:
-        design = replace(load_sequence_design(args.design), follow=follow, limbs_follow=limbs_follow)
+        where = str(args.design)
+        data = read_json(args.design, "design", CompositionError)
+        design = read_sequence_design(data, where)
+        # The strokes the design file follows, as the HTTP API's sequence designs carry them; --follow and
+        # --follow-limb take the place of its own.
+        own, own_limbs = _design_strokes(data, where)
+        design = replace(design, follow=own if follow is None else follow, limbs_follow={**own_limbs, **limbs_follow})
         # --no-balance turns it off; without it, the design file says ("balance": false, or on).
         made = design_composition(db, design if args.balance else replace(design, balance=False), str(args.design))
     else:
@@ -81,6 +90,34 @@ def drawn_stroke(path: Path) -> DrawnStroke:
     if points is None:
         raise StrokeError(f'{path}: a stroke to follow needs "points"')
     return DrawnStroke(points, camera)
+
+
+def _design_strokes(data: dict, where: str) -> tuple[DrawnStroke | None, dict[str, DrawnStroke]]:
+    """A design file's ``"follow"`` (``{"points", "camera"}``) and ``"limbs_follow"`` (``{LIMB: {"points",
+    "camera", "span"?}}``, a span ``[first, stop)`` of design frames), or an error naming the key."""
+    def drawn(given, at: str, span=None) -> DrawnStroke:
+        points, _, camera = stroke_fields(given, at)
+        if points is None:
+            raise StrokeError(f'{at}: a stroke to follow needs "points"')
+        return DrawnStroke(points, camera, span)
+
+    follow = None if data.get("follow") is None else drawn(data["follow"], f'{where}: "follow"')
+    given = data.get("limbs_follow") or {}
+    if not isinstance(given, dict):
+        raise CompositionError(f'{where}: "limbs_follow" maps a limb to the stroke it follows, got {given!r}')
+    limbs = {}
+    for limb, stroke in given.items():
+        at = f'{where}: "limbs_follow": {limb!r}'
+        try:
+            require_limb(limb)
+        except CompositionError as error:
+            raise CompositionError(f'{where}: "limbs_follow": {error}') from None
+        span = stroke.get("span") if isinstance(stroke, dict) else None
+        if span is not None and not (isinstance(span, list) and len(span) == 2 and all(
+                isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in span)):
+            raise CompositionError(f'{at}: "span" is [first, stop), two design frames, got {span!r}')
+        limbs[limb] = drawn(stroke, at, None if span is None else tuple(span))
+    return follow, limbs
 
 
 def _limb_stroke(given: str) -> tuple[str, DrawnStroke]:

@@ -176,19 +176,24 @@ def load_stroke(path: Path) -> tuple[np.ndarray | None, Camera]:
 def read_stroke(path: Path) -> tuple[np.ndarray | None, np.ndarray | None, Camera]:
     """``(points (M, 2) or None, times (M,) or None, camera)`` from a stroke file, the points and times
     as the file gives them, or an error naming the file and the problem."""
-    data = read_json(path, "stroke", StrokeError)
+    return stroke_fields(read_json(path, "stroke", StrokeError), str(path), "stroke file")
+
+
+def stroke_fields(data, where: str, what: str = "stroke") -> tuple[np.ndarray | None, np.ndarray | None, Camera]:
+    """:func:`read_stroke` of a stroke's JSON ``data`` (a stroke file's, or one a design file holds), the
+    errors naming ``where`` and calling it ``what``."""
     if not isinstance(data, dict):
-        raise StrokeError(f"{path}: a stroke file is a JSON object with \"points\" and \"camera\"")
+        raise StrokeError(f"{where}: a {what} is a JSON object with \"points\" and \"camera\"")
     if "camera" not in data:
-        raise CameraError(f"{path}: no \"camera\" in the stroke file")
+        raise CameraError(f"{where}: no \"camera\" in the {what}")
     if "times" in data and "points" not in data:
-        raise StrokeError(f"{path}: \"times\" without \"points\": give one time per point")
+        raise StrokeError(f"{where}: \"times\" without \"points\": give one time per point")
     try:
         camera = Camera.from_json(data["camera"])
         points = None if "points" not in data else _points(data["points"])
         times = None if "times" not in data else _times(data["times"], points)
     except DualMotionError as error:
-        raise type(error)(f"{path}: {error}") from None
+        raise type(error)(f"{where}: {error}") from None
     return points, times, camera
 
 
