@@ -15,7 +15,7 @@ from dualmotion.database import LIMBS, open_database
 from dualmotion.errors import CompositionError, StrokeError
 from dualmotion.io.json_file import read_json
 from dualmotion.io.save import output_writer
-from dualmotion.retrieval.commands import load_stroke, stroke_fields
+from dualmotion.retrieval.commands import stroke_fields
 
 
 def register(subparsers) -> None:
@@ -86,22 +86,21 @@ def run(args: argparse.Namespace) -> None:
 
 def drawn_stroke(path: Path) -> DrawnStroke:
     """The stroke of a stroke file (as ``dualmotion query`` takes it), or StrokeError naming the file."""
-    points, camera = load_stroke(path)
+    return _drawn(read_json(path, "stroke", StrokeError), str(path), "stroke file")
+
+
+def _drawn(data, where: str, what: str = "stroke", span: tuple[int, int] | None = None) -> DrawnStroke:
+    """A stroke to follow from its JSON ``data`` (points, camera, optional times), or an error naming ``where``."""
+    points, _, camera = stroke_fields(data, where, what)
     if points is None:
-        raise StrokeError(f'{path}: a stroke to follow needs "points"')
-    return DrawnStroke(points, camera)
+        raise StrokeError(f'{where}: a stroke to follow needs "points"')
+    return DrawnStroke(points, camera, span)
 
 
 def _design_strokes(data: dict, where: str) -> tuple[DrawnStroke | None, dict[str, DrawnStroke]]:
     """A design file's ``"follow"`` (``{"points", "camera"}``) and ``"limbs_follow"`` (``{LIMB: {"points",
     "camera", "span"?}}``, a span ``[first, stop)`` of design frames), or an error naming the key."""
-    def drawn(given, at: str, span=None) -> DrawnStroke:
-        points, _, camera = stroke_fields(given, at)
-        if points is None:
-            raise StrokeError(f'{at}: a stroke to follow needs "points"')
-        return DrawnStroke(points, camera, span)
-
-    follow = None if data.get("follow") is None else drawn(data["follow"], f'{where}: "follow"')
+    follow = None if data.get("follow") is None else _drawn(data["follow"], f'{where}: "follow"')
     given = data.get("limbs_follow") or {}
     if not isinstance(given, dict):
         raise CompositionError(f'{where}: "limbs_follow" maps a limb to the stroke it follows, got {given!r}')
@@ -116,7 +115,7 @@ def _design_strokes(data: dict, where: str) -> tuple[DrawnStroke | None, dict[st
         if span is not None and not (isinstance(span, list) and len(span) == 2 and all(
                 isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in span)):
             raise CompositionError(f'{at}: "span" is [first, stop), two design frames, got {span!r}')
-        limbs[limb] = drawn(stroke, at, None if span is None else tuple(span))
+        limbs[limb] = _drawn(stroke, at, span=None if span is None else tuple(span))
     return follow, limbs
 
 

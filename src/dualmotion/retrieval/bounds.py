@@ -163,7 +163,8 @@ def path_within(pixels, stroke, limit, slack, boxes) -> bool:
             x0, x1 = min(x0, pixels[t, 0]), max(x1, pixels[t, 0])
             y0, y1 = min(y0, pixels[t, 1]), max(y1, pixels[t, 1])
         boxes[c, 0], boxes[c, 1], boxes[c, 2], boxes[c, 3] = x0, y0, x1, y1
-        boxes[c, 4], boxes[c, 5] = (pixels[first, 2], pixels[final, 2]) if timed else (0.0, 0.0)
+        if timed:
+            boxes[c, 4], boxes[c, 5] = pixels[first, 2], pixels[final, 2]
     run = 0
     for i in range(stroke.shape[0] if runs else 0):
         while _to_run(stroke, i, timed, boxes, run) > reach:
