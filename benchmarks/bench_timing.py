@@ -3,9 +3,9 @@
 Every stroke is a real path (a window's centre of mass, a limb on a body, a long route of windows
 chained end to end) through a random camera with the slow wobble and jitter of a hand, its points
 timed at the path's own frames, the whole stroke drawn up to a fifth too slow or too fast. Each
-stroke is queried untimed and timed, one after the other, so both see the same machine; the
-ratio of their medians is the cost of the timing (target: at most 1.3). A timed long stroke is cut
-into more parts where it is drawn slowly (no part lasts longer than a window), and a sequence's cost
+stroke is queried untimed and timed, one after the other, so both see the same machine, three
+times, each keeping its fastest; the ratio of their medians is the cost of the timing (target: at most 1.3). A timed long stroke is cut
+finer where it is drawn slowly (no part lasts longer than a window), and a sequence's cost
 (its parts' searches, the bound's nearest poses at each junction, its five best composed) grows with
 its parts: so a sequence is also timed per part of it, and part by part, the same parts searched
 untimed and timed.
@@ -28,12 +28,13 @@ from dualmotion.compose.sequence_design import SequenceDesign
 from dualmotion.database import Database
 from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
 from dualmotion.retrieval.limb_sequence import query_limb_sequence
-from dualmotion.retrieval.sequence import _part_options, part_count, query_sequence, timed_parts
+from dualmotion.retrieval.sequence import _part_options, part_cuts, query_sequence, timed_parts
 from dualmotion.retrieval.timing import pace_weight
 from dualmotion.sketch.stroke import clean_timed_stroke
 
-STROKES = 40
-SEQUENCES = 8
+STROKES = 100
+SEQUENCES = 16
+RUNS = 3  # each stroke's time is its best of this many, untimed and timed in turn: the machine's hiccups left out
 LIMB = "right_hand"
 
 
@@ -83,8 +84,10 @@ def _parts_of(db, strokes) -> list:
     for points, seconds, camera in strokes:
         stroke, seconds = clean_timed_stroke(points, seconds)
         path = camera.unproject_to_ground(stroke)[:, [0, 2]]
-        n, lam = part_count(path, seconds, db.window_length / db.fps), pace_weight(path, seconds)
-        out += list(zip(timed_parts(path, n, 0.0), timed_parts(np.column_stack([path, seconds]), n, lam), [lam] * n))
+        cuts = part_cuts(path, seconds, db.window_length / db.fps)
+        n, lam = len(cuts) - 1, pace_weight(path, seconds)
+        out += list(zip(timed_parts(path, n, 0.0, cuts), timed_parts(np.column_stack([path, seconds]), n, lam, cuts),
+                        [lam] * n))
     return out
 
 
@@ -96,7 +99,7 @@ def _per_part(db, strokes, untimed: list, with_times: list) -> dict:
         stroke, seconds = clean_timed_stroke(points, seconds)
         path = camera.unproject_to_ground(stroke)[:, [0, 2]]
         for is_timed in parts:
-            parts[is_timed].append(part_count(path, seconds if is_timed else None, db.window_length / db.fps))
+            parts[is_timed].append(len(part_cuts(path, seconds if is_timed else None, db.window_length / db.fps)) - 1)
     row = {"untimed_parts": int(sum(parts[False])), "timed_parts": int(sum(parts[True])),
            "untimed_p50_ms": float(np.median(np.array(untimed) / parts[False])),
            "timed_p50_ms": float(np.median(np.array(with_times) / parts[True]))}
@@ -116,8 +119,10 @@ def run(out_dir: Path) -> None:
         query(points, camera, None), query(points, camera, seconds)  # kernels and indexes
         untimed, with_times = [], []
         for points, seconds, camera in strokes:
-            untimed.append(timed(lambda: query(points, camera, None)))
-            with_times.append(timed(lambda: query(points, camera, seconds)))
+            runs = [(timed(lambda: query(points, camera, None)), timed(lambda: query(points, camera, seconds)))
+                    for _ in range(RUNS)]
+            untimed.append(min(r[0] for r in runs))
+            with_times.append(min(r[1] for r in runs))
         row = {"strokes": len(strokes), "untimed_p50_ms": float(np.median(untimed)),
                "timed_p50_ms": float(np.median(with_times)), "timed_p95_ms": float(np.percentile(with_times, 95))}
         row["ratio"] = row["timed_p50_ms"] / row["untimed_p50_ms"]

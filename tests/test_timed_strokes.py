@@ -25,7 +25,8 @@ from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.grafted import grafted_candidates
 from dualmotion.retrieval.index import ground_candidates, world_limb_candidates
-from dualmotion.retrieval.sequence import (PACE_FLOOR, PART, _pace, _part_options, _row, paces_asked,
+from dualmotion.retrieval.sequence import (PACE_FLOOR, PART, PART_TIME, _pace, _part_options, _row, paces_asked,
+                                          part_cuts,
                                           query_sequence, timed_parts, transition_costs)
 from dualmotion.retrieval.timing import TIME_WEIGHT, window_times
 from dualmotion.retrieval.turn import heading_of, prefix_heading
@@ -237,7 +238,8 @@ def test_a_timed_sequences_parts_take_their_brute_force_best_at_the_pace_drawn(d
     stroke_px, clean = clean_timed_stroke(points, seconds)
     path = camera.unproject_to_ground(stroke_px)[:, [0, 2]]
     lam = weight(path, clean)
-    parts = timed_parts(np.column_stack([path, clean]), math.ceil(path_length(path) / PART), lam)
+    cuts = part_cuts(path, clean, db.window_length / db.fps)
+    parts = timed_parts(np.column_stack([path, clean]), len(cuts) - 1, lam, cuts)
     for part in parts:
         windows, expected = best(ground_distances(db, part, lam, True), 16)
         options = _part_options(db, part, 16, lam)
@@ -248,12 +250,30 @@ def test_a_timed_sequences_parts_take_their_brute_force_best_at_the_pace_drawn(d
     assert found[0].distance <= found[1].distance <= found[2].distance
 
 
+def test_a_timed_stroke_is_cut_finer_only_where_it_was_drawn_slowly():
+    # 6 m at 1 m/s, then 12 m at 4 m/s, against a window of 3 s: the walk needs 2 parts (3 s each), the
+    # run 3 (4 m each); equal lengths short enough for the walk would cut the run as finely (6 parts).
+    along = np.concatenate([np.linspace(0, 6, 601)[:-1], np.linspace(6, 18, 1201)])
+    seconds = np.concatenate([along[:600], 6 + (along[600:] - 6) / 4])
+    path = np.column_stack([np.zeros_like(along), along])
+    cuts = part_cuts(path, seconds, 3.0 / PART_TIME)
+    np.testing.assert_allclose(cuts, [0, 3, 6, 10, 14, 18], atol=1e-4)
+    parts = timed_parts(np.column_stack([path, seconds]), 5, 1.0, cuts)
+    np.testing.assert_allclose([p[-1, 2] for p in parts], [3, 3, 1, 1, 1], atol=1e-4)  # times from each start
+    np.testing.assert_allclose([p[[0, -1], 1] for p in parts], np.column_stack([cuts[:-1], cuts[1:]]), atol=1e-9)
+    # Drawn at an even pace that a window's time limits, the parts are equal, as long as one window lasts.
+    even = part_cuts(path, along / 0.5, 3.0 / PART_TIME)
+    np.testing.assert_allclose(np.diff(even), 1.5, atol=1e-4)
+    # Untimed, the same path is cut by length alone, as before strokes had times.
+    np.testing.assert_allclose(part_cuts(path, None, 3.0), np.linspace(0, 18, 6))
+
+
 def test_a_junction_costs_the_change_of_pace_the_stroke_did_not_ask_for(db):
     # 6 m at 1.4 m/s, then 8 m at 3.5 m/s, cut into 4 parts of 3.5 m.
     along = np.concatenate([np.linspace(0, 6, 60, endpoint=False), np.linspace(6, 14, 80)])
     seconds = np.concatenate([along[:60] / 1.4, 6 / 1.4 + (along[60:] - 6) / 3.5])
     path = np.column_stack([0.01 * along, along])
-    asked = paces_asked(path, seconds, 4)
+    asked = paces_asked(path, seconds, np.linspace(0.0, 14.0, 5))
     # At 3.5 m a walk each side, at 10.5 m a run; at 7 m the half second before went 0.3 m walking and
     # 1 m running, the half second after 1.75 m.
     np.testing.assert_allclose(asked, [1.0, (3.5 + PACE_FLOOR) / (2.6 + PACE_FLOOR), 1.0], rtol=1e-3)

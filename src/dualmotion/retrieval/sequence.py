@@ -1,7 +1,9 @@
 """Long strokes as sequences of clip segments: which stretch of which clip walks each part of the path.
 
-A stroke on the ground longer than one window can cover is cut by arc
-length into ``n`` equal parts of at most ``PART`` metres. Each part is
+A stroke on the ground longer than one window can cover is cut into ``n``
+parts of at most ``PART`` metres, each of a timed stroke lasting at most
+``PART_TIME`` of a window (:func:`part_cuts`: an untimed stroke's parts
+are equal lengths, a timed one's are shorter where it was drawn slowly). Each part is
 matched like a ground-space global query with a partial stroke: every
 window turned to the part's direction and placed at its start, and the
 part matched to the window's best beginning, which is where the segment
@@ -134,16 +136,17 @@ def query_sequence(db, points_px: np.ndarray, camera: Camera, k: int = 5, partia
     if length > MAX_PARTS * PART:
         raise StrokeError(f"the stroke is {length:.0f} m long on the ground; a sequence follows at most "
                           f"{MAX_PARTS * PART:.0f} m (a minute of running)")
-    n = part_count(path, seconds, db.window_length / db.fps)
+    cuts = part_cuts(path, seconds, db.window_length / db.fps)
+    n = len(cuts) - 1
     if n == 1:
         return [_whole_window(db, m) for m in query_global(db, points_px, camera, "ground", k, partial,
                                                            times=times, words=words)]
     lam = pace_weight(path, seconds)
     allowed = None if words is None else matching_windows(db, words)
     drawn = path if seconds is None else np.column_stack([path, seconds])
-    parts = timed_parts(drawn, n, lam)
+    parts = timed_parts(drawn, n, lam, None if seconds is None else cuts)
     options = [_part_options(db, part, candidates, lam, allowed) for part in parts]
-    asked = np.ones(n - 1) if seconds is None else paces_asked(path, seconds, n)
+    asked = np.ones(n - 1) if seconds is None else paces_asked(path, seconds, cuts)
     ranked, bound = _k_best(db, options, k, candidates, [part[0, :2] for part in parts], asked)
     return _sequence_matches(db, options, ranked, bound, camera)
 
@@ -159,26 +162,51 @@ class _Option:
     yaw: float
 
 
-def part_count(path: np.ndarray, seconds: np.ndarray | None, window_seconds: float) -> int:
-    """How many equal parts (by arc length) a stroke on the ground is cut into: each at most ``PART``
-    metres and, drawn at ``seconds``, lasting at most ``PART_TIME`` of a window (a slow walk covers
-    less ground than ``PART`` in a window's time)."""
+def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: float) -> np.ndarray:
+    """``(n + 1,)`` the arc lengths at which a stroke on the ground is cut into ``n`` parts: as few as keep
+    each at most ``PART`` metres long and, drawn at ``seconds``, lasting at most ``PART_TIME`` of a
+    window, cut where the part nearest either limit is furthest from it. Untimed, equal lengths; timed,
+    a stretch drawn slowly is cut finer and the rest not (equal lengths would cut the whole stroke as
+    finely as its slowest stretch needs).
+
+    >>> part_cuts(np.array([[0.0, 0.0], [0.0, 6.0], [0.0, 18.0]]), np.array([0.0, 6.0, 9.0]), 3.0).round(3).tolist()
+    [0.0, 3.0, 6.0, 10.0, 14.0, 18.0]
+    """
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
     n = max(1, math.ceil(arc[-1] / PART))
-    while seconds is not None and n < MAX_PARTS:
-        cuts = np.interp(np.linspace(0.0, arc[-1], n + 1), arc, seconds)
-        if np.diff(cuts).max() <= PART_TIME * window_seconds:
-            break
-        n += 1
-    return n
+    if seconds is None:
+        return np.linspace(0.0, arc[-1], n + 1)
+    limit = PART_TIME * window_seconds
+
+    def greedy(load: float) -> list[float] | None:  # each part as long as ``load`` of either limit allows
+        cuts = [0.0]
+        while cuts[-1] < arc[-1]:
+            if len(cuts) > MAX_PARTS:
+                return None
+            timed = float(np.interp(np.interp(cuts[-1], arc, seconds) + load * limit, seconds, arc))
+            cuts.append(min(cuts[-1] + load * PART, timed, arc[-1]))
+        return cuts
+
+    def fits(load: float, parts: int) -> bool:
+        cuts = greedy(load)
+        return cuts is not None and len(cuts) - 1 <= parts
+
+    n = len(greedy(1.0) or [0.0] * (MAX_PARTS + 1)) - 1
+    low, high = 0.0, 1.0
+    while not fits(high, n):  # a minute's MAX_PARTS parts may each have to last longer than a window
+        low, high = high, 2.0 * high
+    while high - low > 1e-6 * high:  # the least load that n parts carry
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if fits(middle, n) else (middle, high)
+    return np.array(greedy(high))
 
 
-def paces_asked(path: np.ndarray, seconds: np.ndarray, n: int) -> np.ndarray:
-    """``(n - 1,)`` at each junction of a stroke cut into ``n`` parts, how much faster the pen went over
-    ``PACE_TIME`` after it than before (ground speeds plus ``PACE_FLOOR``, as :func:`_pace`
-    measures a segment's): the change of pace the stroke asks for there."""
+def paces_asked(path: np.ndarray, seconds: np.ndarray, cuts: np.ndarray) -> np.ndarray:
+    """``(n - 1,)`` at each junction of a stroke cut at arc lengths ``cuts (n + 1,)``, how much faster the
+    pen went over ``PACE_TIME`` after it than before (ground speeds plus ``PACE_FLOOR``, as
+    :func:`_pace` measures a segment's): the change of pace the stroke asks for there."""
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
-    at = np.interp(np.linspace(0.0, arc[-1], n + 1)[1:-1], arc, seconds)
+    at = np.interp(cuts[1:-1], arc, seconds)
     def speed(start, stop):  # the stroke's mean ground speed between two times, within its own
         start, stop = np.maximum(start, seconds[0]), np.minimum(stop, seconds[-1])
         covered = np.interp(stop, seconds, arc) - np.interp(start, seconds, arc)
@@ -193,10 +221,21 @@ def _parts(path: np.ndarray, n: int) -> list[np.ndarray]:
     return [resample_by(dense[i * (N_SAMPLES - 1):(i + 1) * (N_SAMPLES - 1) + 1], N_SAMPLES, 2) for i in range(n)]
 
 
-def timed_parts(path: np.ndarray, n: int, lam: float) -> list[np.ndarray]:
-    """:func:`_parts` of ``path``, each part's times (a third column, if any) from its own start and
+def _cut(path: np.ndarray, cuts: np.ndarray) -> list[np.ndarray]:
+    """``path (M, 2 + t)`` cut at the arc lengths ``cuts (n + 1,)`` (over its first two coordinates), each
+    part resampled to ``N_SAMPLES`` points."""
+    path = np.asarray(path, dtype=float)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1))])
+    at = lambda s: np.array([np.interp(s, arc, column) for column in path.T])
+    return [resample_by(np.vstack([at(a), path[(arc > a) & (arc < b)], at(b)]), N_SAMPLES, 2)
+            for a, b in zip(cuts[:-1], cuts[1:])]
+
+
+def timed_parts(path: np.ndarray, n: int, lam: float, cuts: np.ndarray | None = None) -> list[np.ndarray]:
+    """``path`` cut into ``n`` parts of equal length (:func:`_parts`) or at the arc lengths ``cuts``
+    (``n + 1``, :func:`part_cuts`), each part's times (a third column, if any) from its own start and
     scaled by ``lam``, as the search compares a timed stroke."""
-    parts = _parts(path, n)
+    parts = _parts(path, n) if cuts is None else _cut(path, cuts)
     for part in parts:
         if part.shape[1] > 2:
             part[:, 2] = lam * (part[:, 2] - part[0, 2])
