@@ -223,6 +223,20 @@ def test_each_match_reports_what_composing_it_gives(db, two, asked):
     assert np.mean(agree) > 0.75
 
 
+def test_a_timed_limb_stroke_is_cut_where_the_pen_was_as_the_body_reached_each_stretch():
+    # A hand drawn over 150 px in 3 s, then over 450 px in 1 s, against stretches of 60, 60 and
+    # 30 frames: the pen's times spread over the span as the frames are, 1.6, 1.6 and 0.8 s each.
+    x = np.concatenate([np.linspace(0, 150, 151), np.linspace(150, 600, 451)[1:]])
+    seconds = np.where(x <= 150, x / 50, 3 + (x - 150) / 450)
+    stroke = np.column_stack([x, np.zeros_like(x)])
+    parts = ls.stroke_parts(stroke, seconds, [100, 160, 220, 250], 1.0)
+    np.testing.assert_allclose([p[-1, 2] for p in parts], [1.6, 1.6, 0.8], atol=1e-6)
+    np.testing.assert_allclose([p[[0, -1], 0] for p in parts], [[0, 80], [80, 240], [240, 600]], atol=1e-6)
+    # Untimed, the stroke is cut by arc length into equal parts, as before strokes had times.
+    np.testing.assert_allclose([p[[0, -1], 0] for p in ls.stroke_parts(stroke, None, [100, 160, 220, 250], 0.0)],
+                               [[0, 200], [200, 400], [400, 600]], atol=1e-6)
+
+
 def test_the_k_best_are_brute_force_over_the_parts_candidates_and_the_bound_holds(db, two, asked):
     stroke, camera, matches = asked
     body = compose_sequence(db, two.segments)
