@@ -28,7 +28,7 @@ from dualmotion.compose.sequence_design import SequenceDesign
 from dualmotion.database import Database
 from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
 from dualmotion.retrieval.limb_sequence import query_limb_sequence
-from dualmotion.retrieval.sequence import _part_options, part_cuts, query_sequence, timed_parts
+from dualmotion.retrieval.sequence import CANDIDATES, _part_options, part_cuts, query_sequence, timed_parts
 from dualmotion.retrieval.timing import pace_weight
 from dualmotion.sketch.stroke import clean_timed_stroke
 
@@ -70,7 +70,7 @@ def kinds(db, rng) -> dict:
                       lambda p, c, t: query_one_stage_limb(db, LIMB, p, c, design=body, times=t)),
         "sequence, 10 s": (timed_strokes(routes, 3), lambda p, c, t: query_sequence(db, p, c, times=t)),
         "sequence, per part": (_parts_of(db, timed_strokes(routes, 3)),
-                               lambda part, lam, timed: _part_options(db, part if timed is None else timed, 32,
+                               lambda part, lam, timed: _part_options(db, part if timed is None else timed, CANDIDATES,
                                                                       0.0 if timed is None else lam)),
         "limb over a sequence": (timed_strokes(limb_over, 3),
                                  lambda p, c, t: query_limb_sequence(db, LIMB, p, c, design, times=t)),

@@ -177,9 +177,12 @@ def test_a_bent_motion_is_balanced_around_its_own_path(db):
 
 @pytest.fixture(scope="module")
 def long_design(db):
-    """A walk of several segments along the sequence tests' route, with a leg and a hand grafted on pieces."""
+    """A walk of several segments along the sequence tests' route (drawn at 1.3 m/s), with a leg and a hand
+    grafted on pieces."""
     camera = Orbit(target=[1.8, 0.0, 2.5], azimuth=-2.4, elevation=0.95, distance=10.0).camera(1280, 800)
-    segments = query_sequence(db, camera.project(route())[0], camera, k=1)[0].segments
+    path = route()
+    seconds = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))]) / 1.3
+    segments = query_sequence(db, camera.project(path)[0], camera, k=1, times=seconds)[0].segments
     return SequenceDesign(tuple(segments), {"left_foot": (Piece("09_12@330", 40, 90),),
                                             "right_hand": (Piece("14_02@120", 10),)})
 

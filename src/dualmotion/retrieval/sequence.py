@@ -80,7 +80,8 @@ PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's 
 # compositions, and walked then ran no more often: 80 %/94 %, seeds 0/1, either way.)
 PART_TIME = 1.0
 MAX_PARTS = 50  # a design is at most a minute long: 200 m is a minute of running
-CANDIDATES = 32  # windows kept per part: enough that one keeps the pace of its neighbours
+CANDIDATES = 64  # windows kept per part: enough that one keeps the pace of its neighbours (32 changed speed by
+# over 1.5x at 6-7 % of junctions, 64 at 4-4.5 %, and found a cheaper chain for 3 of 4 20 s strokes)
 SHORTEST = 10  # frames: a segment is at least this long (a third of a second)
 VELOCITY_TIME = 0.1  # seconds: velocities weigh in the transition cost as offsets over this long
 HEADING_METRES = 0.5  # a turn at a junction costs as much as a step this far sideways per radian
@@ -354,8 +355,7 @@ def _into_any(db, previous: list[_Option], start: np.ndarray) -> np.ndarray:
         return np.zeros(0)
     last = np.array([_row(db, o.window) + o.stop - 1 for o in previous])
     end, _ = _placed(db, previous, last, 1)
-    nearest, _ = _poses(db, "window starts").query(_features(db, last, -1))
-    return np.linalg.norm(end - start, axis=1) + nearest / math.sqrt(POSE_SIZE)
+    return np.linalg.norm(end - start, axis=1) + _nearest_pose(db, "window starts", last)
 
 
 def _out_of_any(db, following: list[_Option]) -> np.ndarray:
@@ -363,8 +363,21 @@ def _out_of_any(db, following: list[_Option]) -> np.ndarray:
     frame of the database ends a segment with."""
     if not following:
         return np.zeros(0)
-    nearest, _ = _poses(db, "frames").query(_features(db, np.array([_row(db, o.window) for o in following]), 1))
-    return nearest / math.sqrt(POSE_SIZE)
+    return _nearest_pose(db, "frames", np.array([_row(db, o.window) for o in following]))
+
+
+def _nearest_pose(db, which: str, rows: np.ndarray) -> np.ndarray:
+    """For each of ``rows``, the RMS distance (:func:`transition_costs`' pose term) from its pose to the
+    nearest of :func:`_poses` ``which``: a segment ending at the row against every window's start, or
+    one starting there against every frame's end. Looked up once a row and kept: the k-d trees are
+    33-dimensional, so a query visits much of them, and the same windows come back stroke after
+    stroke (and while a stroke is drawn)."""
+    known = recent(db, "nearest pose", which, lambda: np.full(len(db.com), np.nan))
+    missing = np.unique(rows[np.isnan(known[rows])])
+    if len(missing):
+        poses = _features(db, missing, -1 if which == "window starts" else 1)
+        known[missing] = _poses(db, which).query(poses)[0] / math.sqrt(POSE_SIZE)
+    return known[rows]
 
 
 def _poses(db, which: str) -> cKDTree:
