@@ -262,13 +262,14 @@ def _part_options(db, part: np.ndarray, candidates: int, lam: float = 0.0,
 
 
 def _frame_arcs(db, windows: np.ndarray) -> list[np.ndarray]:
-    """Per window, the cumulative ground arc length of its centre of mass at each of its real frames."""
-    arcs = []
-    for w in windows.tolist():
-        first = _row(db, w)
-        path = np.asarray(db.com[first:first + int(db.window_frames[w])], float)[:, [0, 2]]
-        arcs.append(np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))]))
-    return arcs
+    """Per window, the cumulative ground arc length of its centre of mass at each of its real frames
+    (all at once over a window's length of frames, each kept to its own)."""
+    first = np.array([_row(db, w) for w in windows.tolist()], dtype=np.int64)
+    rows = np.minimum(first[:, None] + np.arange(db.window_length), len(db.com) - 1)
+    path = np.asarray(db.com[rows.ravel()], float).reshape(len(first), db.window_length, 3)[:, :, [0, 2]]
+    steps = np.linalg.norm(np.diff(path, axis=1), axis=2)
+    arcs = np.concatenate([np.zeros((len(first), 1)), np.cumsum(steps, axis=1)], axis=1)
+    return [arc[:frames] for arc, frames in zip(arcs, db.window_frames[windows].tolist())]
 
 
 def transition_costs(db, previous: list[_Option], following: list[_Option], asked: float = 1.0) -> np.ndarray:
