@@ -116,6 +116,16 @@ def test_no_sequence_outside_the_candidates_costs_less_than_the_bound(db, camera
     assert all(m.exact == (m.distance <= m.bound) for m in few + many)
 
 
+def test_the_kept_nearest_poses_are_the_k_d_trees_answers(db):
+    rows = np.random.default_rng(3).choice(len(db.com) - 2, 50) + 1
+    for which, side in (("window starts", -1), ("frames", 1)):
+        direct = seq._poses(db, which).query(seq._features(db, rows, side))[0] / np.sqrt(seq.POSE_SIZE)
+        first = seq._nearest_pose(db, which, rows)  # looked up
+        again = seq._nearest_pose(db, which, np.concatenate([rows[::-1], rows[:5]]))  # kept, repeats and all
+        np.testing.assert_array_equal(first, direct)
+        np.testing.assert_array_equal(again, np.concatenate([direct[::-1], direct[:5]]))
+
+
 def test_a_stroke_one_window_covers_behaves_as_the_global_query(db, camera):
     short = draw_stroke(camera.project(route()[:25])[0], np.random.default_rng(2), AIMED)
     sequences = seq.query_sequence(db, short, camera, k=5)
