@@ -28,7 +28,8 @@ from dualmotion.compose.sequence_design import SequenceDesign
 from dualmotion.database import Database
 from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
 from dualmotion.retrieval.limb_sequence import query_limb_sequence
-from dualmotion.retrieval.sequence import CANDIDATES, _part_options, part_cuts, query_sequence, timed_parts
+from dualmotion.retrieval.sequence import CANDIDATES, _part_options, query_sequence
+from dualmotion.retrieval.stroke_parts import part_cuts, timed_parts
 from dualmotion.retrieval.timing import pace_weight
 from dualmotion.sketch.stroke import clean_timed_stroke
 

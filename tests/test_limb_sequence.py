@@ -31,7 +31,7 @@ from dualmotion.motion.body_paths import body_paths
 from dualmotion.retrieval import limb_sequence as ls
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.grafted import on_body
-from dualmotion.retrieval.sequence import timed_parts
+from dualmotion.retrieval.stroke_parts import timed_parts
 from dualmotion.server import create_app
 from dualmotion.sketch import local_camera
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample

@@ -25,9 +25,9 @@ from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.grafted import grafted_candidates
 from dualmotion.retrieval.index import ground_candidates, world_limb_candidates
-from dualmotion.retrieval.sequence import (PACE_FLOOR, PART, PART_TIME, _pace, _part_options, _row, paces_asked,
-                                          part_cuts,
-                                          query_sequence, timed_parts, transition_costs)
+from dualmotion.retrieval.sequence import (PACE_FLOOR, _pace, _part_options, _row, paces_asked, query_sequence,
+                                          transition_costs)
+from dualmotion.retrieval.stroke_parts import PART, PART_TIME, part_cuts, timed_parts
 from dualmotion.retrieval.timing import TIME_WEIGHT, window_times
 from dualmotion.retrieval.turn import heading_of, prefix_heading
 from dualmotion.retrieval.words import matching_windows

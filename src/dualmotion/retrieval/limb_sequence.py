@@ -64,7 +64,7 @@ from dualmotion.motion.body_paths import body_paths
 from dualmotion.retrieval.grafted import on_body
 from dualmotion.retrieval.kept import recent
 from dualmotion.retrieval.queries import FAR_PIXELS, _check_k, _search, among, projection_query
-from dualmotion.retrieval.sequence import timed_parts
+from dualmotion.retrieval.stroke_parts import timed_parts
 from dualmotion.retrieval.timing import pace_weight
 from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.retrieval.words import matching_windows

@@ -2,7 +2,7 @@
 
 A stroke on the ground longer than one window can cover is cut into ``n``
 parts of at most ``PART`` metres, each of a timed stroke lasting at most
-``PART_TIME`` of a window (:func:`part_cuts`: an untimed stroke's parts
+``PART_TIME`` of a window (:mod:`~dualmotion.retrieval.stroke_parts`: an untimed stroke's parts
 are equal lengths, a timed one's are shorter where it was drawn slowly). Each part is
 matched like a ground-space global query with a partial stroke: every
 window turned to the part's direction and placed at its start, and the
@@ -72,14 +72,9 @@ from dualmotion.retrieval.timing import pace_weight
 from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.retrieval.words import matching_windows
 from dualmotion.sketch.camera import Camera
-from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke, resample_by
+from dualmotion.retrieval.stroke_parts import MAX_PARTS, PART, part_cuts, timed_parts
+from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke
 
-PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's window covers about that
-# Of a window's duration, the most a timed stroke's part may last: a longer part has no window that
-# lasts as long as the pen did. (0.9 cut 10 % more parts, each junction costing its bound and
-# compositions, and walked then ran no more often: 80 %/94 %, seeds 0/1, either way.)
-PART_TIME = 1.0
-MAX_PARTS = 50  # a design is at most a minute long: 200 m is a minute of running
 CANDIDATES = 64  # windows kept per part: enough that one keeps the pace of its neighbours (32 changed speed by
 # over 1.5x at 6-7 % of junctions, 64 at 4-4.5 %, and found a cheaper chain for 3 of 4 20 s strokes)
 SHORTEST = 10  # frames: a segment is at least this long (a third of a second)
@@ -163,45 +158,6 @@ class _Option:
     yaw: float
 
 
-def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: float) -> np.ndarray:
-    """``(n + 1,)`` the arc lengths at which a stroke on the ground is cut into ``n`` parts: as few as keep
-    each at most ``PART`` metres long and, drawn at ``seconds``, lasting at most ``PART_TIME`` of a
-    window, cut where the part nearest either limit is furthest from it. Untimed, equal lengths; timed,
-    a stretch drawn slowly is cut finer and the rest not (equal lengths would cut the whole stroke as
-    finely as its slowest stretch needs).
-
-    >>> part_cuts(np.array([[0.0, 0.0], [0.0, 6.0], [0.0, 18.0]]), np.array([0.0, 6.0, 9.0]), 3.0).round(3).tolist()
-    [0.0, 3.0, 6.0, 10.0, 14.0, 18.0]
-    """
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
-    n = max(1, math.ceil(arc[-1] / PART))
-    if seconds is None:
-        return np.linspace(0.0, arc[-1], n + 1)
-    limit = PART_TIME * window_seconds
-
-    def greedy(load: float) -> list[float] | None:  # each part as long as ``load`` of either limit allows
-        cuts = [0.0]
-        while cuts[-1] < arc[-1]:
-            if len(cuts) > MAX_PARTS:
-                return None
-            timed = float(np.interp(np.interp(cuts[-1], arc, seconds) + load * limit, seconds, arc))
-            cuts.append(min(cuts[-1] + load * PART, timed, arc[-1]))
-        return cuts
-
-    def fits(load: float, parts: int) -> bool:
-        cuts = greedy(load)
-        return cuts is not None and len(cuts) - 1 <= parts
-
-    n = len(greedy(1.0) or [0.0] * (MAX_PARTS + 1)) - 1
-    low, high = 0.0, 1.0
-    while not fits(high, n):  # a minute's MAX_PARTS parts may each have to last longer than a window
-        low, high = high, 2.0 * high
-    while high - low > 1e-6 * high:  # the least load that n parts carry
-        middle = 0.5 * (low + high)
-        low, high = (low, middle) if fits(middle, n) else (middle, high)
-    return np.array(greedy(high))
-
-
 def paces_asked(path: np.ndarray, seconds: np.ndarray, cuts: np.ndarray) -> np.ndarray:
     """``(n - 1,)`` at each junction of a stroke cut at arc lengths ``cuts (n + 1,)``, how much faster the
     pen went over ``PACE_TIME`` after it than before (ground speeds plus ``PACE_FLOOR``, as
@@ -213,34 +169,6 @@ def paces_asked(path: np.ndarray, seconds: np.ndarray, cuts: np.ndarray) -> np.n
         covered = np.interp(stop, seconds, arc) - np.interp(start, seconds, arc)
         return covered / np.maximum(stop - start, 1e-9) + PACE_FLOOR
     return speed(at, at + PACE_TIME) / speed(at - PACE_TIME, at)
-
-
-def _parts(path: np.ndarray, n: int) -> list[np.ndarray]:
-    """``path (M, 2 + t)`` cut by arc length (over its first two coordinates) into ``n`` equal parts, each
-    resampled to ``N_SAMPLES`` points; a third coordinate, a time, is carried along."""
-    dense = resample_by(np.ascontiguousarray(path, dtype=float), n * (N_SAMPLES - 1) + 1, 2)
-    return [resample_by(dense[i * (N_SAMPLES - 1):(i + 1) * (N_SAMPLES - 1) + 1], N_SAMPLES, 2) for i in range(n)]
-
-
-def _cut(path: np.ndarray, cuts: np.ndarray) -> list[np.ndarray]:
-    """``path (M, 2 + t)`` cut at the arc lengths ``cuts (n + 1,)`` (over its first two coordinates), each
-    part resampled to ``N_SAMPLES`` points."""
-    path = np.asarray(path, dtype=float)
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1))])
-    at = lambda s: np.array([np.interp(s, arc, column) for column in path.T])
-    return [resample_by(np.vstack([at(a), path[(arc > a) & (arc < b)], at(b)]), N_SAMPLES, 2)
-            for a, b in zip(cuts[:-1], cuts[1:])]
-
-
-def timed_parts(path: np.ndarray, n: int, lam: float, cuts: np.ndarray | None = None) -> list[np.ndarray]:
-    """``path`` cut into ``n`` parts of equal length (:func:`_parts`) or at the arc lengths ``cuts``
-    (``n + 1``, :func:`part_cuts`), each part's times (a third column, if any) from its own start and
-    scaled by ``lam``, as the search compares a timed stroke."""
-    parts = _parts(path, n) if cuts is None else _cut(path, cuts)
-    for part in parts:
-        if part.shape[1] > 2:
-            part[:, 2] = lam * (part[:, 2] - part[0, 2])
-    return parts
 
 
 def _part_options(db, part: np.ndarray, candidates: int, lam: float = 0.0,

@@ -1,0 +1,94 @@
+"""A long stroke cut into parts, one for each segment of the sequence that will follow it.
+
+A part is at most ``PART`` metres of stroke on the ground, and a timed stroke's part lasts at most
+``PART_TIME`` of a window (no window lasts longer than it, so a longer part has none that keeps the
+pen's pace). :func:`part_cuts` cuts as few parts as both allow: an untimed stroke into equal lengths,
+a timed one finer only where it was drawn slowly (equal lengths would cut the whole stroke as finely
+as its slowest stretch needs). :func:`timed_parts` resamples each part, its times from its own start,
+as the search compares it.
+
+>>> cuts = part_cuts(path, seconds, db.window_length / db.fps)           # doctest: +SKIP
+>>> parts = timed_parts(np.column_stack([path, seconds]), len(cuts) - 1, lam, cuts)  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dualmotion.sketch.stroke import N_SAMPLES, resample_by
+
+PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's window covers about that
+# Of a window's duration, the most a timed stroke's part may last: a longer part has no window that
+# lasts as long as the pen did. (0.9 cut 10 % more parts, each junction costing its bound and
+# compositions, and walked then ran no more often: 80 %/94 %, seeds 0/1, either way.)
+PART_TIME = 1.0
+MAX_PARTS = 50  # a design is at most a minute long: 200 m is a minute of running
+
+
+def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: float) -> np.ndarray:
+    """``(n + 1,)`` the arc lengths at which a stroke on the ground is cut into ``n`` parts: as few as keep
+    each at most ``PART`` metres long and, drawn at ``seconds``, lasting at most ``PART_TIME`` of a
+    window, cut where the part nearest either limit is furthest from it. Untimed, equal lengths; timed,
+    a stretch drawn slowly is cut finer and the rest not (equal lengths would cut the whole stroke as
+    finely as its slowest stretch needs).
+
+    >>> part_cuts(np.array([[0.0, 0.0], [0.0, 6.0], [0.0, 18.0]]), np.array([0.0, 6.0, 9.0]), 3.0).round(3).tolist()
+    [0.0, 3.0, 6.0, 10.0, 14.0, 18.0]
+    """
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    n = max(1, math.ceil(arc[-1] / PART))
+    if seconds is None:
+        return np.linspace(0.0, arc[-1], n + 1)
+    limit = PART_TIME * window_seconds
+
+    def greedy(load: float) -> list[float] | None:  # each part as long as ``load`` of either limit allows
+        cuts = [0.0]
+        while cuts[-1] < arc[-1]:
+            if len(cuts) > MAX_PARTS:
+                return None
+            timed = float(np.interp(np.interp(cuts[-1], arc, seconds) + load * limit, seconds, arc))
+            cuts.append(min(cuts[-1] + load * PART, timed, arc[-1]))
+        return cuts
+
+    def fits(load: float, parts: int) -> bool:
+        cuts = greedy(load)
+        return cuts is not None and len(cuts) - 1 <= parts
+
+    n = len(greedy(1.0) or [0.0] * (MAX_PARTS + 1)) - 1
+    low, high = 0.0, 1.0
+    while not fits(high, n):  # a minute's MAX_PARTS parts may each have to last longer than a window
+        low, high = high, 2.0 * high
+    while high - low > 1e-6 * high:  # the least load that n parts carry
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if fits(middle, n) else (middle, high)
+    return np.array(greedy(high))
+
+
+def _parts(path: np.ndarray, n: int) -> list[np.ndarray]:
+    """``path (M, 2 + t)`` cut by arc length (over its first two coordinates) into ``n`` equal parts, each
+    resampled to ``N_SAMPLES`` points; a third coordinate, a time, is carried along."""
+    dense = resample_by(np.ascontiguousarray(path, dtype=float), n * (N_SAMPLES - 1) + 1, 2)
+    return [resample_by(dense[i * (N_SAMPLES - 1):(i + 1) * (N_SAMPLES - 1) + 1], N_SAMPLES, 2) for i in range(n)]
+
+
+def _cut(path: np.ndarray, cuts: np.ndarray) -> list[np.ndarray]:
+    """``path (M, 2 + t)`` cut at the arc lengths ``cuts (n + 1,)`` (over its first two coordinates), each
+    part resampled to ``N_SAMPLES`` points."""
+    path = np.asarray(path, dtype=float)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1))])
+    at = lambda s: np.array([np.interp(s, arc, column) for column in path.T])
+    return [resample_by(np.vstack([at(a), path[(arc > a) & (arc < b)], at(b)]), N_SAMPLES, 2)
+            for a, b in zip(cuts[:-1], cuts[1:])]
+
+
+def timed_parts(path: np.ndarray, n: int, lam: float, cuts: np.ndarray | None = None) -> list[np.ndarray]:
+    """``path`` cut into ``n`` parts of equal length (:func:`_parts`) or at the arc lengths ``cuts``
+    (``n + 1``, :func:`part_cuts`), each part's times (a third column, if any) from its own start and
+    scaled by ``lam``, as the search compares a timed stroke."""
+    parts = _parts(path, n) if cuts is None else _cut(path, cuts)
+    for part in parts:
+        if part.shape[1] > 2:
+            part[:, 2] = lam * (part[:, 2] - part[0, 2])
+    return parts
