@@ -31,7 +31,7 @@ from dualmotion.motion.body_paths import body_paths
 from dualmotion.retrieval import limb_sequence as ls
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.grafted import on_body
-from dualmotion.retrieval.stroke_parts import timed_parts
+from dualmotion.retrieval.stroke_parts import stretch_parts, timed_parts
 from dualmotion.server import create_app
 from dualmotion.sketch import local_camera
 from dualmotion.sketch.stroke import N_SAMPLES, clean_stroke, resample
@@ -229,11 +229,11 @@ def test_a_timed_limb_stroke_is_cut_where_the_pen_was_as_the_body_reached_each_s
     x = np.concatenate([np.linspace(0, 150, 151), np.linspace(150, 600, 451)[1:]])
     seconds = np.where(x <= 150, x / 50, 3 + (x - 150) / 450)
     stroke = np.column_stack([x, np.zeros_like(x)])
-    parts = ls.stroke_parts(stroke, seconds, [100, 160, 220, 250], 1.0)
+    parts = stretch_parts(stroke, seconds, [100, 160, 220, 250], 1.0)
     np.testing.assert_allclose([p[-1, 2] for p in parts], [1.6, 1.6, 0.8], atol=1e-6)
     np.testing.assert_allclose([p[[0, -1], 0] for p in parts], [[0, 80], [80, 240], [240, 600]], atol=1e-6)
     # Untimed, the stroke is cut by arc length into equal parts, as before strokes had times.
-    np.testing.assert_allclose([p[[0, -1], 0] for p in ls.stroke_parts(stroke, None, [100, 160, 220, 250], 0.0)],
+    np.testing.assert_allclose([p[[0, -1], 0] for p in stretch_parts(stroke, None, [100, 160, 220, 250], 0.0)],
                                [[0, 200], [200, 400], [400, 600]], atol=1e-6)
 
 

@@ -8,7 +8,7 @@ for one window. A span of design frames ``[first, stop)`` (default: all of
 them) is cut into ``n`` equal parts of at most one window (``db.window_length``
 frames), and the stroke into ``n`` parts: by arc length into equal ones, or, timed, at
 equal shares of its time (what the pen drew while the body went through each
-stretch, :func:`stroke_parts`). Part ``p``'s
+stretch, :func:`~dualmotion.retrieval.stroke_parts.stretch_parts`). Part ``p``'s
 candidates are every window's first frames grafted onto the composite's
 frames of that part (:func:`~dualmotion.retrieval.grafted.on_body`: the same
 affine maps as for one window, so each is the limb's path exactly as
@@ -64,7 +64,7 @@ from dualmotion.motion.body_paths import body_paths
 from dualmotion.retrieval.grafted import on_body
 from dualmotion.retrieval.kept import recent
 from dualmotion.retrieval.queries import FAR_PIXELS, _check_k, _search, among, projection_query
-from dualmotion.retrieval.stroke_parts import timed_parts
+from dualmotion.retrieval.stroke_parts import stretch_parts
 from dualmotion.retrieval.timing import pace_weight
 from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.retrieval.words import matching_windows
@@ -143,7 +143,7 @@ def query_limb_sequence(db, limb: str, points_px: np.ndarray, camera: Camera, de
         on_body(db, body.window, body.motion.window(a, b), body.motion.window(a, b), limb).candidates
         for a, b in stretches], DESIGNS_KEPT)
     allowed = None if words is None else matching_windows(db, words)
-    options = part_options([among(p, allowed) for p in parts], camera, stroke_parts(stroke, seconds, at, lam),
+    options = part_options([among(p, allowed) for p in parts], camera, stretch_parts(stroke, seconds, at, lam),
                            candidates, lam)
     distances = [o[1] for o in options]
     transitions = [_transitions(camera, a[2], b[2], db.fps) for a, b in zip(options, options[1:])]
@@ -151,19 +151,6 @@ def query_limb_sequence(db, limb: str, points_px: np.ndarray, camera: Camera, de
     bound = outside_bound(distances, [o[3] for o in options], transitions)
     return [_match(db, body, design, limb, (first, stop), stretches, [options[p][0][c] for p, c in enumerate(choice)],
                    cost, bound, camera) for cost, choice in ranked]
-
-
-def stroke_parts(stroke: np.ndarray, seconds: np.ndarray | None, at: list[int], lam: float) -> list[np.ndarray]:
-    """The stroke's part for each stretch of frames between ``at``: untimed, equal lengths; timed, what
-    the pen drew while the body went through that stretch (its times spread over the span as the
-    stretches' frames are), each part's times from its start and scaled by ``lam``."""
-    n = len(at) - 1
-    if seconds is None:
-        return timed_parts(stroke, n, lam)
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(stroke, axis=0), axis=1))])
-    share = (np.asarray(at, float) - at[0]) / (at[-1] - at[0])
-    cuts = np.interp(seconds[0] + share * (seconds[-1] - seconds[0]), seconds, arc)
-    return timed_parts(np.column_stack([stroke, seconds]), n, lam, cuts)
 
 
 def part_options(parts, camera: Camera, strokes, candidates: int, lam: float = 0.0):

@@ -5,7 +5,8 @@ A part is at most ``PART`` metres of stroke on the ground, and a timed stroke's 
 pen's pace). :func:`part_cuts` cuts as few parts as both allow: an untimed stroke into equal lengths,
 a timed one finer only where it was drawn slowly (equal lengths would cut the whole stroke as finely
 as its slowest stretch needs). :func:`timed_parts` resamples each part, its times from its own start,
-as the search compares it.
+as the search compares it. A limb's stroke over stretches of a design's frames is cut one part a
+stretch (:func:`stretch_parts`).
 
 >>> cuts = part_cuts(path, seconds, db.window_length / db.fps)           # doctest: +SKIP
 >>> parts = timed_parts(np.column_stack([path, seconds]), len(cuts) - 1, lam, cuts)  # doctest: +SKIP
@@ -92,3 +93,16 @@ def timed_parts(path: np.ndarray, n: int, lam: float, cuts: np.ndarray | None = 
         if part.shape[1] > 2:
             part[:, 2] = lam * (part[:, 2] - part[0, 2])
     return parts
+
+
+def stretch_parts(stroke: np.ndarray, seconds: np.ndarray | None, at: list[int], lam: float) -> list[np.ndarray]:
+    """The stroke's part for each stretch of frames between ``at``: untimed, equal lengths; timed, what
+    the pen drew while the body went through that stretch (its times spread over the span as the
+    stretches' frames are), each part's times from its start and scaled by ``lam``."""
+    n = len(at) - 1
+    if seconds is None:
+        return timed_parts(stroke, n, lam)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(stroke, axis=0), axis=1))])
+    share = (np.asarray(at, float) - at[0]) / (at[-1] - at[0])
+    cuts = np.interp(seconds[0] + share * (seconds[-1] - seconds[0]), seconds, arc)
+    return timed_parts(np.column_stack([stroke, seconds]), n, lam, cuts)
