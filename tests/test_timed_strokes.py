@@ -27,7 +27,7 @@ from dualmotion.retrieval.grafted import grafted_candidates
 from dualmotion.retrieval.index import ground_candidates, world_limb_candidates
 from dualmotion.retrieval.sequence import (PACE_FLOOR, _pace, _part_options, _row, paces_asked, query_sequence,
                                           transition_costs)
-from dualmotion.retrieval.stroke_parts import PART, PART_TIME, part_cuts, timed_parts
+from dualmotion.retrieval.stroke_parts import MAX_PARTS, PART, PART_TIME, part_cuts, timed_parts
 from dualmotion.retrieval.timing import TIME_WEIGHT, window_times
 from dualmotion.retrieval.turn import heading_of, prefix_heading
 from dualmotion.retrieval.words import matching_windows
@@ -266,6 +266,10 @@ def test_a_timed_stroke_is_cut_finer_only_where_it_was_drawn_slowly():
     np.testing.assert_allclose(np.diff(even), 1.5, atol=1e-4)
     # Untimed, the same path is cut by length alone, as before strokes had times.
     np.testing.assert_allclose(part_cuts(path, None, 3.0), np.linspace(0, 18, 6))
+    # Drawn for far longer than MAX_PARTS windows last, it gets MAX_PARTS parts of equal time.
+    crawl = part_cuts(path, along * 100, 3.0 / PART_TIME)
+    assert len(crawl) == MAX_PARTS + 1
+    np.testing.assert_allclose(np.diff(crawl), 18 / MAX_PARTS, atol=1e-4)
 
 
 def test_a_junction_costs_the_change_of_pace_the_stroke_did_not_ask_for(db):
