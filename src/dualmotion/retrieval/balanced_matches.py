@@ -36,7 +36,7 @@ from dualmotion.motion.body_paths import body_paths
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.kept import recent
 from dualmotion.retrieval.match import Match
-from dualmotion.sketch.camera import Camera
+from dualmotion.sketch.camera import FAR_PIXELS, Camera
 from dualmotion.retrieval.timing import timed_curve
 from dualmotion.sketch.stroke import N_SAMPLES
 
@@ -52,7 +52,6 @@ def balanced_matches(db, design: Design, limb: str, matches: list[Match], camera
     Matches of a design without balance are returned as they are."""
     if not design.balance:
         return matches
-    from dualmotion.retrieval.queries import FAR_PIXELS  # the queries import this module: their bound, at call time
     placed = []
     for match in matches:
         path = balanced_path(db, design.with_limb(limb, match.window), limb, frame)

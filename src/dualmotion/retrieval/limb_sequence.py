@@ -63,12 +63,12 @@ from dualmotion.errors import StrokeError
 from dualmotion.motion.body_paths import body_paths
 from dualmotion.retrieval.grafted import on_body
 from dualmotion.retrieval.kept import recent
-from dualmotion.retrieval.queries import FAR_PIXELS, _check_k, _search, among, projection_query
+from dualmotion.retrieval.queries import _check_k, _search, among, projection_query
 from dualmotion.retrieval.stroke_parts import stretch_parts
 from dualmotion.retrieval.timing import pace_weight
 from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.retrieval.words import matching_windows
-from dualmotion.sketch.camera import Camera
+from dualmotion.sketch.camera import FAR_PIXELS, Camera
 from dualmotion.sketch.stroke import clean_timed_stroke
 
 CANDIDATES = 16  # windows kept per part

@@ -34,7 +34,7 @@ from dualmotion.compose.placement import parse_placement
 from dualmotion.compose.design import Design
 from dualmotion.errors import CameraError, CompositionError, DatabaseError, StrokeError
 from dualmotion.motion.body_frame import yaw_rotation
-from dualmotion.sketch.camera import Camera, flat_view, project_points
+from dualmotion.sketch.camera import FAR_PIXELS, Camera, flat_view, project_points
 from dualmotion.retrieval.balanced_matches import balanced_matches
 from dualmotion.retrieval.candidates import ground_yaw, path_length
 from dualmotion.retrieval.grafted import LeftOut, grafted_candidates
@@ -48,8 +48,6 @@ from dualmotion.retrieval.turn import heading_of
 from dualmotion.retrieval.words import matching_windows, restrict
 
 SPACES = ("screen", "ground")
-# Canvas coordinates beyond this are off any screen; clamping keeps shadows finite.
-FAR_PIXELS = 1e6
 # Metres from the origin a placement may reach (the HTTP API's bound): farther,
 # float32 positions would lose millimetres.
 WORLD = 1e4

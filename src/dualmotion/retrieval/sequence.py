@@ -66,12 +66,12 @@ from dualmotion.retrieval.candidates import candidate_curve, ground_yaw, path_le
 from dualmotion.retrieval.frechet import best_prefix
 from dualmotion.retrieval.index import ground_candidates
 from dualmotion.retrieval.kept import recent
-from dualmotion.retrieval.queries import (FAR_PIXELS, _check_k, _search, among, ground_query, placeable,
+from dualmotion.retrieval.queries import (_check_k, _search, among, ground_query, placeable,
                                           query_global)
 from dualmotion.retrieval.timing import pace_weight
 from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.retrieval.words import matching_windows
-from dualmotion.sketch.camera import Camera
+from dualmotion.sketch.camera import FAR_PIXELS, Camera
 from dualmotion.retrieval.stroke_parts import MAX_PARTS, PART, part_cuts, timed_parts
 from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke
 

@@ -18,7 +18,7 @@ from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, JsonValue, S
                       model_validator)
 
 from dualmotion.database import LIMBS
-from dualmotion.retrieval.queries import FAR_PIXELS
+from dualmotion.sketch.camera import FAR_PIXELS
 from dualmotion.retrieval.timing import TIME_SCALES
 from dualmotion.retrieval.words import MAX_WORD_LENGTH, MAX_WORDS
 from dualmotion.sketch.stroke import MAX_STROKE_POINTS

@@ -21,6 +21,8 @@ from dualmotion.errors import CameraError, StrokeError
 # A view-projection matrix is inverted to cast rays; beyond this condition
 # number the rays are numerical noise, so the matrix counts as singular.
 MAX_CONDITION = 1e12
+# Canvas coordinates beyond this are off any screen; clamping keeps shadows finite.
+FAR_PIXELS = 1e6
 
 
 @dataclass(frozen=True, eq=False)
