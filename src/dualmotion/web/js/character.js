@@ -13,10 +13,10 @@ import { followedChoice } from './follow.js';
 import { CharacterView, withGlb } from './mannequin_view.js';
 import { MotionCache } from './motions.js';
 import { track } from './page.js';
-import { refreshUi } from './panels.js';
 import { junctionFrames } from './sequence.js';
 import { setting } from './settings.js';
 import { toastError } from './toast.js';
+import { refreshPanels } from './views.js';
 
 /** Composed motions (a window design's or a sequence's), each with where its .glb comes from. */
 export function motionCache(page) {
@@ -72,5 +72,5 @@ export function showCharacter(page) {
   else limbPath.hide();
   // No stage change here: the stage follows the design (applyState), and a motion
   // still loading (the rest pose can arrive first) must not throw the local stage away.
-  refreshUi(page);
+  refreshPanels(page);
 }

@@ -7,22 +7,19 @@
 //   viewChanged(page, true);                // a switch of stage or limb: saved at once
 //   applyState(page, design.state, true);   // true: take its cameras, stage and limb too
 
-import { refreshMotion } from './character.js';
 import { LIMB_NAMES } from './context.js';
 import { emptyState, rememberDesign } from './design.js';
 import { defaultGlobalCamera, isGlobalCamera } from './global_camera.js';
 import { defaultLocalCamera, isLocalCamera } from './local_camera.js';
 import { track } from './page.js';
-import { refreshUi } from './panels.js';
 import { clearReference, restoreReference } from './reference_motion.js';
-import { syncShadows } from './shadow_layer.js';
 import { toast } from './toast.js';
+import { refreshPanels, showState } from './views.js';
 
 /** Show the new state at once and record it as an undo step. */
 export function commit(page, label) {
   page.state = { ...page.state, camera_state: cameraState(page) };
-  syncShadows(page);
-  refreshMotion(page);
+  showState(page);
   track(page, page.design.step(label, page.state)).then((d) => {
     // A refused step leaves the server where it was: show that, not our guess.
     if (!d) applyState(page, page.design.design?.state ?? emptyState(page.state.mode), false);
@@ -40,7 +37,7 @@ function cameraState({ ui, state }) {
 /** The view changed: `settled` for a switch (saved at once), not for each step of a drag. */
 export function viewChanged(page, settled = false) {
   page.design.saveCamera(cameraState(page), settled ? 0 : undefined);
-  refreshUi(page);
+  refreshPanels(page);
 }
 
 /** Show a state from the server; `restoreView` also takes its cameras, stage and limb. */
@@ -63,8 +60,7 @@ export function applyState(page, next, restoreView) {
     state.limb = limb;
   }
   if (state.mode === 'one-stage' || !(state.global || state.sequence)) state.stage = 'global';
-  syncShadows(page);
-  refreshMotion(page);
+  showState(page);
 }
 
 /** The DesignStore's news: a design created, opened, stepped, renamed, undone, redone or in conflict. */
@@ -77,7 +73,7 @@ export function designChanged(page, d, why) {
     applyState(page, d.state, false);
     toast(why === 'undo' ? 'Undone' : 'Redone');
   }
-  refreshUi(page);
+  refreshPanels(page);
 }
 
 export function newDesign(page, mode) {

@@ -16,9 +16,9 @@ import { context } from './context.js';
 import { commit } from './design_state.js';
 import { choiceOf, choiceWith } from './motions.js';
 import { $ } from './page.js';
-import { refreshUi } from './panels.js';
 import { anchorPath, projectPoint } from './screen_path.js';
 import { remember, setting } from './settings.js';
+import { refreshPanels } from './views.js';
 
 const SETTING = 'follow';
 const MOST_POINTS = 10_000; // a stroke the server takes (MAX_STROKE_POINTS)
@@ -99,7 +99,7 @@ export function bindFollow(page) {
     remember(SETTING, toggle.checked);
     const { state } = page;
     if (!(state.global || state.sequence)) {
-      refreshUi(page);
+      refreshPanels(page);
       return;
     }
     page.state = { ...state, follow: toggle.checked };

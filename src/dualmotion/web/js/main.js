@@ -20,13 +20,14 @@
 //   pace_controls.js   the Timing control and the action-word box
 //   follow.js          Follow stroke: the chosen motion bent onto the path as drawn
 //   panels.js          toolbar, hint, caption and status line from the state
+//   views.js           what shows the state, registered here for what changes it
 //   frame_loop.js      drawing every animation frame
 //   test_hook.js       window.dualmotion.state() for tests
 
 import * as api from './api.js';
 import { bindBalance } from './balance_toggle.js';
 import { cameraGestures, resetView } from './camera_gestures.js';
-import { motionCache, showCharacter } from './character.js';
+import { motionCache, refreshMotion, showCharacter } from './character.js';
 import { hover, selectSegment, tap } from './choices.js';
 import { bindControls } from './control_panel.js';
 import { DesignStore, emptyState, rememberDesign, requestedDesign } from './design.js';
@@ -48,6 +49,7 @@ import { bindSaveDialog } from './save_dialog.js';
 import { createScene } from './scene.js';
 import { SearchStatus } from './search_status.js';
 import { SegmentBar } from './segment_bar.js';
+import { syncShadows } from './shadow_layer.js';
 import { bindSetting } from './settings.js';
 import { Shadows } from './shadows.js';
 import { bindSignIn } from './sign_in.js';
@@ -58,6 +60,11 @@ import { installTestHook } from './test_hook.js';
 import { Timeline } from './timeline.js';
 import { initToasts, reporting, toastError } from './toast.js';
 import { bindToolbar } from './toolbar.js';
+import { refreshWith, showWith } from './views.js';
+
+// What shows the state, for the modules that change it (views.js): shadows, then the character.
+showWith(syncShadows, refreshMotion);
+refreshWith(refreshUi);
 
 const canvas = $('canvas');
 const view = createScene(canvas);
