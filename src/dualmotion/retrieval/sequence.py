@@ -191,13 +191,10 @@ def _part_options(db, part: np.ndarray, candidates: int, lam: float = 0.0,
 
 def _frame_arcs(db, windows: np.ndarray) -> list[np.ndarray]:
     """Per window, the cumulative ground arc length of its centre of mass at each of its real frames
-    (all at once over a window's length of frames, each kept to its own)."""
-    first = np.array([_row(db, w) for w in windows.tolist()], dtype=np.int64)
-    rows = np.minimum(first[:, None] + np.arange(db.window_length), len(db.com) - 1)
-    path = np.asarray(db.com[rows.ravel()], float).reshape(len(first), db.window_length, 3)[:, :, [0, 2]]
-    steps = np.linalg.norm(np.diff(path, axis=1), axis=2)
-    arcs = np.concatenate([np.zeros((len(first), 1)), np.cumsum(steps, axis=1)], axis=1)
-    return [arc[:frames] for arc, frames in zip(arcs, db.window_frames[windows].tolist())]
+    (differences of :func:`_ground_arcs`, as :func:`_pace` reads them)."""
+    arc = _ground_arcs(db)
+    firsts = [_row(db, w) for w in windows.tolist()]
+    return [arc[first:first + frames] - arc[first] for first, frames in zip(firsts, db.window_frames[windows].tolist())]
 
 
 def transition_costs(db, previous: list[_Option], following: list[_Option], asked: float = 1.0) -> np.ndarray:

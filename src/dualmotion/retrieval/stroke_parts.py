@@ -39,9 +39,8 @@ def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: floa
     [0.0, 3.0, 6.0, 10.0, 14.0, 18.0]
     """
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
-    n = max(1, math.ceil(arc[-1] / PART))
     if seconds is None:
-        return np.linspace(0.0, arc[-1], n + 1)
+        return np.linspace(0.0, arc[-1], max(1, math.ceil(arc[-1] / PART)) + 1)
     limit = PART_TIME * window_seconds
 
     def greedy(load: float) -> list[float] | None:  # each part as long as ``load`` of either limit allows
@@ -57,7 +56,8 @@ def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: floa
         cuts = greedy(load)
         return cuts is not None and len(cuts) - 1 <= parts
 
-    n = len(greedy(1.0) or [0.0] * (MAX_PARTS + 1)) - 1
+    within = greedy(1.0)  # every part within both limits, greedily: as few parts as they allow
+    n = MAX_PARTS if within is None else len(within) - 1
     low, high = 0.0, 1.0
     while not fits(high, n):  # a minute's MAX_PARTS parts may each have to last longer than a window
         low, high = high, 2.0 * high
