@@ -15,7 +15,7 @@ MIN_TARGET = 44  # CSS pixels, WCAG 2.5.5
 LAYOUT = """() => {
     const visible = (e) => { const r = e.getBoundingClientRect(); return r.width > 0 && r.height > 0
         && getComputedStyle(e).visibility !== 'hidden' && !e.closest('[hidden], dialog:not([open])'); };
-    const items = [...document.querySelectorAll('button, input[type=range], label.toggle, .hint, .candidate, .inset, .stages .segmented')]
+    const items = [...document.querySelectorAll('button, input[type=range], input.words, label.toggle, .hint, .candidate, .inset, .stages .segmented')]
         .filter(visible).map((e) => ({ e, r: e.getBoundingClientRect(),
             name: e.dataset.testid || e.getAttribute('aria-label') || e.className || e.tagName }));
     const overlaps = [];

@@ -77,7 +77,7 @@ const page = createPage({
   timeline: new Timeline(view.scene),
   limbPath: new LimbPath(view.scene),
   reference: new ReferenceView(view.scene, $('reference')),
-  segmentBar: new SegmentBar($('segments'), (i) => reporting(selectSegment)(page, i)),
+  segmentBar: new SegmentBar($('segments'), (i) => reporting(selectSegment)(page, i), document.querySelector('.stages')),
   search: new SearchStatus($('searching')),
 });
 page.design = new DesignStore({

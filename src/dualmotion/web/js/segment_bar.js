@@ -4,14 +4,18 @@
 // marked, the one whose alternatives are shown is pressed; a button selects
 // its segment. Rebuilt only when the segments change (render runs every frame).
 //
-//   const bar = new SegmentBar(element, (i) => selectSegment(i));
+//   const bar = new SegmentBar(element, (i) => selectSegment(i), stagePanel);
 //   bar.render(state.sequence?.segments ?? null, state.sequence?.segment ?? null, player.frame);
 
 import { segmentFrames, segmentOfFrame } from './sequence.js';
 
+const GAP = 12; // px between the stage panel and the bar
+
 export class SegmentBar {
-  constructor(element, select) {
+  constructor(element, select, below) {
     this.element = element;
+    // Just under the stage panel, however many rows it wraps to (on a phone the word box takes a row).
+    new ResizeObserver(() => { element.style.top = `${below.offsetTop + below.offsetHeight + GAP}px`; }).observe(below);
     this.select = select;
     this.key = null;
     this.buttons = [];
