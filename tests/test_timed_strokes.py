@@ -266,10 +266,13 @@ def test_a_timed_stroke_is_cut_finer_only_where_it_was_drawn_slowly():
     np.testing.assert_allclose(np.diff(even), 1.5, atol=1e-4)
     # Untimed, the same path is cut by length alone, as before strokes had times.
     np.testing.assert_allclose(part_cuts(path, None, 3.0), np.linspace(0, 18, 6))
-    # Drawn for far longer than MAX_PARTS windows last, it gets MAX_PARTS parts of equal time.
-    crawl = part_cuts(path, along * 100, 3.0 / PART_TIME)
-    assert len(crawl) == MAX_PARTS + 1
-    np.testing.assert_allclose(np.diff(crawl), 18 / MAX_PARTS, atol=1e-4)
+    # Drawn for as long as MAX_PARTS windows last, it gets MAX_PARTS parts; any longer, and its parts would
+    # have to last longer than a window, coming back faster than drawn: refused, saying what to do.
+    assert len(part_cuts(path, along / 18 * 0.99 * MAX_PARTS * 3.0, 3.0 / PART_TIME)) == MAX_PARTS + 1
+    with pytest.raises(StrokeError, match=re.escape(f"the stroke lasts 1800 s over 18 m on the ground: a sequence "
+                                                    f"of at most {MAX_PARTS} clips keeps the pen's pace for about "
+                                                    f"{MAX_PARTS * 3} s; draw it faster, give a time_scale under 1")):
+        part_cuts(path, along * 100, 3.0 / PART_TIME)
 
 
 def test_a_junction_costs_the_change_of_pace_the_stroke_did_not_ask_for(db):

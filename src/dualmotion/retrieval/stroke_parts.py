@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from dualmotion.errors import StrokeError
 from dualmotion.sketch.stroke import N_SAMPLES, resample_by
 
 PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's window covers about that
@@ -25,7 +26,7 @@ PART = 4.0  # metres of stroke one segment is asked to cover, at most: a walk's 
 # lasts as long as the pen did. (0.9 cut 10 % more parts, each junction costing its bound and
 # compositions, and walked then ran no more often: 80 %/94 %, seeds 0/1, either way.)
 PART_TIME = 1.0
-MAX_PARTS = 50  # a design is at most a minute long: 200 m is a minute of running
+MAX_PARTS = 50  # a design is at most a minute or so long: 200 m is a minute of running, 50 windows 167 s
 
 
 def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: float) -> np.ndarray:
@@ -33,7 +34,7 @@ def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: floa
     each at most ``PART`` metres long and, drawn at ``seconds``, lasting at most ``PART_TIME`` of a
     window, cut where the part nearest either limit is furthest from it. Untimed, equal lengths; timed,
     a stretch drawn slowly is cut finer and the rest not (equal lengths would cut the whole stroke as
-    finely as its slowest stretch needs).
+    finely as its slowest stretch needs). StrokeError if ``MAX_PARTS`` parts cannot keep within both.
 
     >>> part_cuts(np.array([[0.0, 0.0], [0.0, 6.0], [0.0, 18.0]]), np.array([0.0, 6.0, 9.0]), 3.0).round(3).tolist()
     [0.0, 3.0, 6.0, 10.0, 14.0, 18.0]
@@ -57,10 +58,12 @@ def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: floa
         return cuts is not None and len(cuts) - 1 <= parts
 
     within = greedy(1.0)  # every part within both limits, greedily: as few parts as they allow
-    n = MAX_PARTS if within is None else len(within) - 1
+    if within is None:  # parts lasting longer than any window would come back faster than drawn
+        raise StrokeError(f"the stroke lasts {seconds[-1] - seconds[0]:.0f} s over {arc[-1]:.0f} m on the ground: "
+                          f"a sequence of at most {MAX_PARTS} clips keeps the pen's pace for about "
+                          f"{MAX_PARTS * limit:.0f} s; draw it faster, give a time_scale under 1, or leave its times out")
+    n = len(within) - 1
     low, high = 0.0, 1.0
-    while not fits(high, n):  # a minute's MAX_PARTS parts may each have to last longer than a window
-        low, high = high, 2.0 * high
     while high - low > 1e-6 * high:  # the least load that n parts carry
         middle = 0.5 * (low + high)
         low, high = (low, middle) if fits(middle, n) else (middle, high)
