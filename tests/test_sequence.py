@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
+from fastapi import HTTPException
 from fastapi.testclient import TestClient
 from scipy.spatial.transform import Rotation
 
@@ -21,6 +23,7 @@ from dualmotion.retrieval import query_global
 from dualmotion.retrieval import sequence as seq
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.server import create_app
+from dualmotion.server.sequence_routes import fitting
 from dualmotion.sketch import Orbit
 from dualmotion.sketch.stroke import resample
 from test_transition import junction_slides
@@ -197,3 +200,25 @@ def test_the_api_offers_the_same(db, best, camera, tmp_path):
         assert unknown.status_code == 422 and "nope" in unknown.json()["detail"]
         empty = client.post("/api/query/sequence", json={"points": [[3, 3]], "camera": camera.to_json()})
         assert empty.status_code == 422 and "distinct" in empty.json()["detail"]
+
+
+def test_the_api_answers_only_sequences_it_composes(db, best, camera, tmp_path):
+    # A stroke drawn for longer than a design may last is refused before any search, saying what to do;
+    # one that fits is answered with the sequences of at most MAX_SECONDS, the ones compose takes.
+    points = best[0].tolist()
+    with TestClient(create_app(db, tmp_path / "designs.sqlite")) as client:
+        slow = {"points": points, "camera": camera.to_json(), "times": np.linspace(0, 80, len(points)).tolist()}
+        refused = client.post("/api/query/sequence", json=slow)
+        assert refused.status_code == 422
+        assert refused.json()["detail"] == ("the stroke lasts 80.0 s as timed; designs are at most 60 s: "
+                                            "draw it faster, give a time_scale of at most 0.75, or leave its times out")
+        scaled = client.post("/api/query/sequence", json={**slow, "time_scale": 0.25})
+        assert scaled.status_code == 200, scaled.text
+        for sequence in scaled.json()["sequences"]:
+            assert sum(s["stop"] - s["start"] for s in sequence["segments"]) <= 60 * db.fps
+            assert client.post("/api/compose/sequence", json={"segments": sequence["segments"]}).status_code == 200
+    # Sequences longer than that are left out of the answer; when every one is, the answer is a 422 naming it.
+    long = replace(best[1][0], segments=best[1][0].segments * 40)
+    assert fitting(db, [long, best[1][1]]) == [best[1][1]]
+    with pytest.raises(HTTPException, match="designs are at most 60 s"):
+        fitting(db, [long])

@@ -15,7 +15,7 @@ from dualmotion.database import Database
 from dualmotion.retrieval.sequence_edit import extend_sequence, segment_alternatives
 from dualmotion.server import models
 from dualmotion.server.engine_routes import Db, _camera, drawn
-from dualmotion.server.sequence_routes import MAX_SECONDS, check_length
+from dualmotion.server.sequence_routes import check_length, fitting
 
 router = APIRouter(prefix="/api/query")
 
@@ -43,7 +43,4 @@ def extend(body: models.ExtendQuery, db: Db) -> dict:
     start = perf_counter()
     found = extend_sequence(db, _segments(db, body.segments), np.asarray(body.points), _camera(body.camera),
                             k=body.k, partial=body.partial, **drawn(body))
-    fitting = [s for s in found if sum(g.stop - g.start for g in s.segments) <= MAX_SECONDS * db.fps]
-    if found and not fitting:
-        check_length(db, found[0].segments)
-    return {"sequences": [s.to_json() for s in fitting], "elapsed_ms": (perf_counter() - start) * 1000}
+    return {"sequences": [s.to_json() for s in fitting(db, found)], "elapsed_ms": (perf_counter() - start) * 1000}

@@ -23,6 +23,7 @@ from dualmotion.server.engine_routes import (BVH_RESPONSE, GLB_RESPONSE, Db, _ca
                                             followed, glb_download)
 from dualmotion.retrieval.limb_sequence import query_limb_sequence
 from dualmotion.retrieval.sequence import query_sequence
+from dualmotion.sketch.stroke import clean_timed_stroke
 
 MAX_SECONDS = 60.0
 
@@ -32,7 +33,8 @@ router = APIRouter(prefix="/api")
 @router.post("/query/sequence", response_model=models.SequenceResult)
 def query(body: models.SequenceQuery, db: Db) -> dict:
     """The best sequences of clip segments for a long stroke of the centre of mass on the ground:
-    ``{"sequences": [{"segments", "distance", "polyline", "bound", "exact"}], "elapsed_ms"}``.
+    ``{"sequences": [{"segments", "distance", "polyline", "bound", "exact"}], "elapsed_ms"}``, those
+    longer than ``MAX_SECONDS`` left out (422 when every one is).
 
     With ``"limb"`` and ``"design"`` (a sequence design, as ``/api/compose/sequence`` takes it) and
     optionally ``"span": [first, stop]`` (design frames, default all): the best sequences of that
@@ -46,12 +48,32 @@ def query(body: models.SequenceQuery, db: Db) -> dict:
     start = perf_counter()
     points, camera = np.asarray(body.points), _camera(body.camera)
     if body.limb is None:
-        sequences = query_sequence(db, points, camera, k=body.k, partial=body.partial, **drawn(body))
+        check_duration(points, drawn(body)["times"], body.time_scale)
+        sequences = fitting(db, query_sequence(db, points, camera, k=body.k, partial=body.partial, **drawn(body)))
     else:
         check_length(db, body.design.segments)
         sequences = query_limb_sequence(db, body.limb, points, camera, sequence_design(body.design),
                                         span=body.span, k=body.k, **drawn(body))
     return {"sequences": [s.to_json() for s in sequences], "elapsed_ms": (perf_counter() - start) * 1000}
+
+
+def check_duration(points: np.ndarray, times: np.ndarray | None, time_scale: float) -> None:
+    """422 for a stroke drawn for longer than ``MAX_SECONDS`` at ``time_scale`` (its times validated
+    first): a sequence at the pace it was drawn would be longer too."""
+    seconds = clean_timed_stroke(points, times)[1]
+    if seconds is not None and seconds[-1] > MAX_SECONDS:
+        raise HTTPException(422, f"the stroke lasts {seconds[-1]:.1f} s as timed; designs are at most "
+                                 f"{MAX_SECONDS:g} s: draw it faster, give a time_scale of at most "
+                                 f"{time_scale * MAX_SECONDS / seconds[-1]:.2f}, or leave its times out")
+
+
+def fitting(db: Database, found: list) -> list:
+    """The sequences of ``found`` no longer than ``MAX_SECONDS``, which the server composes (422 naming
+    the length when every one is longer: a stroke drawn slowly over a long way)."""
+    kept = [s for s in found if sum(g.stop - g.start for g in s.segments) <= MAX_SECONDS * db.fps]
+    if found and not kept:
+        check_length(db, found[0].segments)
+    return kept
 
 
 def check_length(db: Database, segments: list[models.Segment]) -> None:
