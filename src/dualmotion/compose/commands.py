@@ -15,7 +15,7 @@ from dualmotion.database import LIMBS, open_database
 from dualmotion.errors import CompositionError, StrokeError
 from dualmotion.io.json_file import read_json
 from dualmotion.io.save import output_writer
-from dualmotion.retrieval.commands import stroke_fields
+from dualmotion.sketch.stroke_file import stroke_fields
 
 
 def register(subparsers) -> None:
