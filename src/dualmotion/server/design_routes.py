@@ -20,7 +20,7 @@ from dualmotion.compose.sequence_design import sequence_profile
 from dualmotion.database import Database
 from dualmotion.motion.profile import SkeletonProfile
 from dualmotion.retarget import retarget
-from dualmotion.server import models, sequence_routes
+from dualmotion.server import design_models, models, sequence_routes
 from dualmotion.server.design_names import design_name
 from dualmotion.server.designs import DesignStore
 from dualmotion.server.display import display_response
@@ -39,27 +39,27 @@ Store = Annotated[DesignStore, Depends(design_store)]
 DesignId = Annotated[int, Path(ge=1, le=2**62)]
 
 
-@router.get("", response_model=list[models.DesignSummary])
+@router.get("", response_model=list[design_models.DesignSummary])
 def list_designs(store: Store) -> list[dict]:
     """Every saved design, most recently edited first."""
     return store.list()
 
 
-@router.post("", response_model=models.Design, status_code=201)
-def create_design(store: Store, body: models.NewDesign = models.NewDesign(), mode: models.Mode = "two-stage") -> dict:
+@router.post("", response_model=design_models.Design, status_code=201)
+def create_design(store: Store, body: design_models.NewDesign = design_models.NewDesign(), mode: models.Mode = "two-stage") -> dict:
     """A new, empty design (the body may be left out) in ``mode`` (query parameter, two-stage by default):
     its first state carries the mode, so a design kept before its first stroke, or undone back to
     it, reopens in the mode it was made in."""
-    return store.create(body.name, models.DesignState(mode=mode).model_dump_json(by_alias=True))
+    return store.create(body.name, design_models.DesignState(mode=mode).model_dump_json(by_alias=True))
 
 
-@router.get("/{design_id}", response_model=models.Design)
+@router.get("/{design_id}", response_model=design_models.Design)
 def get_design(design_id: DesignId, store: Store) -> dict:
     return store.get(design_id)
 
 
-@router.post("/{design_id}/steps", response_model=models.Design)
-def add_step(design_id: DesignId, body: models.NewStep, store: Store, db: Db) -> dict:
+@router.post("/{design_id}/steps", response_model=design_models.Design)
+def add_step(design_id: DesignId, body: design_models.NewStep, store: Store, db: Db) -> dict:
     """Record a new undo step (a stroke, a choice, a stage or limb switch); drops the redo branch."""
     choice = body.state.choice()
     if choice is not None:
@@ -75,13 +75,13 @@ def _namer(db: Database):
     return lambda state: design_name(db, state)
 
 
-@router.put("/{design_id}/name", response_model=models.Design)
-def rename(design_id: DesignId, body: models.Rename, store: Store) -> dict:
+@router.put("/{design_id}/name", response_model=design_models.Design)
+def rename(design_id: DesignId, body: design_models.Rename, store: Store) -> dict:
     """Call the design ``name`` (not an undo step); from now on steps no longer name it from its content."""
     return store.rename(design_id, body.name)
 
 
-def _check_sequence(db: Database, sequence: models.SequenceState) -> None:
+def _check_sequence(db: Database, sequence: design_models.SequenceState) -> None:
     """422 past ``MAX_SECONDS`` or for frames a clip does not have, 404 for an unknown clip or a
     limb's unknown window."""
     sequence_routes.check_length(db, sequence.segments)
@@ -97,18 +97,18 @@ def _check_sequence(db: Database, sequence: models.SequenceState) -> None:
             window_index(db, piece.window)
 
 
-@router.put("/{design_id}/camera", response_model=models.Design)
-def set_camera(design_id: DesignId, body: models.CameraUpdate, store: Store) -> dict:
+@router.put("/{design_id}/camera", response_model=design_models.Design)
+def set_camera(design_id: DesignId, body: design_models.CameraUpdate, store: Store) -> dict:
     """Save the page's view at once, without an undo step."""
     return store.set_camera(design_id, body.base_revision, json.dumps(body.camera_state))
 
 
-@router.post("/{design_id}/undo", response_model=models.Design)
+@router.post("/{design_id}/undo", response_model=design_models.Design)
 def undo(design_id: DesignId, store: Store, db: Db) -> dict:
     return store.undo(design_id, _namer(db))
 
 
-@router.post("/{design_id}/redo", response_model=models.Design)
+@router.post("/{design_id}/redo", response_model=design_models.Design)
 def redo(design_id: DesignId, store: Store, db: Db) -> dict:
     return store.redo(design_id, _namer(db))
 
@@ -118,7 +118,7 @@ def _composed(store: DesignStore, db: Database, design_id: int) -> tuple[dict[st
     bent onto the strokes it follows) and the skeleton profile that motion moves; 404 before the
     first stroke."""
     design = store.get(design_id)
-    state = models.DesignState.model_validate(design["state"])
+    state = design_models.DesignState.model_validate(design["state"])
     if state.sequence is not None:
         sequence = state.sequence_design()
         return design, sequence_routes.composition(db, sequence), sequence_profile(db, sequence)
