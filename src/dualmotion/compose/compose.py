@@ -77,7 +77,7 @@ def assemble(db: Database, design: Design) -> tuple[Motion, Motion]:
     """``(body, grafted)``: the placed body window, and it with the design's limbs grafted, not yet lifted."""
     g = _window_index(db, design.global_window, "global")
     profile = db.profile_of(g)
-    body = place(db.window_motion(g), design.placement)
+    body = place(_frames(db.window_motion(g), design.frames), design.placement)
     motion = body
     for limb, window in design.limbs.items():
         w = _window_index(db, window, limb)
@@ -94,6 +94,15 @@ def assemble(db: Database, design: Design) -> tuple[Motion, Motion]:
         motion = graft(motion, donor.window(0, body.n_frames), profile.chain(limb), donor_profile.chain(limb))
     picks = "".join(f" + {limb} {window}" for limb, window in design.limbs.items())
     return body, replace(motion, name=f"{design.global_window}{picks}")
+
+
+def _frames(window: Motion, frames: int | None) -> Motion:
+    """The first ``frames`` of ``window`` (all for None), or CompositionError if it has fewer."""
+    if frames is None:
+        return window
+    if frames > window.n_frames:
+        raise CompositionError(f"the body window {window.name} has {window.n_frames} frames, not {frames}")
+    return window.window(0, frames)
 
 
 def _window_index(db: Database, window_id: str, role: str) -> int:

@@ -34,8 +34,9 @@ FEET = frozenset({"left_foot", "right_foot"})
 
 @dataclass(frozen=True)
 class Design:
-    """``global_window`` placed by ``placement``; ``limbs`` maps a limb to its window id; ``balance``: the
-    composite is balanced after grafting."""
+    """``global_window`` placed by ``placement``, its first ``frames`` frames (None: all of them: a timed
+    stroke's match lasts as long as the pen drew); ``limbs`` maps a limb to its window id; ``balance``:
+    the composite is balanced after grafting."""
 
     global_window: str
     placement: Mapping = field(default_factory=lambda: dict(IDENTITY))
@@ -43,15 +44,19 @@ class Design:
     follow: DrawnStroke | None = None
     limbs_follow: Mapping[str, DrawnStroke] = field(default_factory=dict)
     balance: bool = True
+    frames: int | None = None
 
     def __post_init__(self):
         parse_placement(self.placement)
         for limb in [*self.limbs, *self.limbs_follow]:
             require_limb(limb)
+        if self.frames is not None and (isinstance(self.frames, bool) or not isinstance(self.frames, int)
+                                        or self.frames < 2):
+            raise CompositionError(f"frames is {self.frames!r}: a body lasts a whole number of at least 2 frames")
 
-    def with_global(self, window: str, placement: Mapping = IDENTITY) -> Design:
-        """Another body, the same limb choices."""
-        return replace(self, global_window=window, placement=dict(placement))
+    def with_global(self, window: str, placement: Mapping = IDENTITY, frames: int | None = None) -> Design:
+        """Another body (its first ``frames``, or all), the same limb choices."""
+        return replace(self, global_window=window, placement=dict(placement), frames=frames)
 
     def with_limb(self, limb: str, window: str) -> Design:
         """``limb`` taken from ``window``."""

@@ -69,7 +69,8 @@ def balanced_path(db, design: Design, limb: str, frame: str = "body") -> np.ndar
     """``limb``'s ``(F, 3)`` path on ``compose(db, design)``: its end in the composite's body frame, or in
     the world (``frame="world"``). Kept for the ``KEPT`` most recent designs."""
     placement = (tuple(float(v) for v in design.placement["translation"]), float(design.placement["yaw"]))
-    key = (frame, limb, design.global_window, placement, tuple(sorted(design.limbs.items())), design.balance)
+    key = (frame, limb, design.global_window, design.frames, placement, tuple(sorted(design.limbs.items())),
+           design.balance)
 
     def build() -> np.ndarray:
         motion = compose(db, replace(design, follow=None, limbs_follow={}))  # as the ranking: unbent

@@ -89,7 +89,7 @@ def grafted_candidates(db, design: Design, limb: str, frame: str = "body") -> Gr
     if frame not in FRAMES:
         raise DatabaseError(f"unknown frame {frame!r}: choose one of {', '.join(FRAMES)}")
     body = design.without_limb(limb)
-    key = (frame, limb, body.global_window, tuple(sorted(body.limbs.items())),
+    key = (frame, limb, body.global_window, body.frames, tuple(sorted(body.limbs.items())),
            _placement_key(body.placement) if frame == "world" else None, body.balance and bool(body.limbs))
     return recent(db, "grafted", key, lambda: _build(db, body, limb, frame), DESIGNS_KEPT)
 
