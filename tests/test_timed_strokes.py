@@ -154,16 +154,17 @@ def test_timed_global_equals_brute_force(db, seed, space):
         points, seconds = points[:50], seconds[:50]
     stroke_px, clean = clean_timed_stroke(points, seconds)
     matches = query_global(db, points, camera, space, 5, partial, times=seconds)
+    # Whole or partial, a timed stroke is matched to each window's best beginning (retrieval.trim).
     if space == "ground":
         path = camera.unproject_to_ground(stroke_px)[:, [0, 2]]
         lam = weight(path, clean)
-        assert_same(db, matches, ground_distances(db, timed(path, clean, lam), lam, partial), 5)
+        assert_same(db, matches, ground_distances(db, timed(path, clean, lam), lam, True), 5)
         return
     lam = weight(stroke_px, clean)
     start = camera.unproject_to_ground(stroke_px[:1])[0]
     pixels, front = projected(on_ground(db.global_trajectories().astype(float)) + start, camera)
     times = window_times(db.window_frames, db.window_length, db.fps)
-    assert_same(db, matches, distances(timed(stroke_px, clean, lam), pixels, front, times, lam, partial), 5)
+    assert_same(db, matches, distances(timed(stroke_px, clean, lam), pixels, front, times, lam, True), 5)
 
 
 def ground_distances(db, stroke: np.ndarray, lam: float, partial: bool) -> np.ndarray:

@@ -19,9 +19,10 @@ Whatever the space, stroke and candidates are resampled by arc length to
 
 Every query takes the stroke's ``times`` (seconds, one per point): the
 distance then weighs how long each candidate takes and where it is fast or
-slow (:mod:`dualmotion.retrieval.timing`). And ``words``: only windows of
-clips whose description has one of them are candidates
-(:mod:`dualmotion.retrieval.words`). Either way the top k stay exact.
+slow (:mod:`dualmotion.retrieval.timing`), and a global match lasts what the
+pen drew (its window's best beginning: :mod:`dualmotion.retrieval.trim`).
+And ``words``: only windows of clips whose description has one of them are
+candidates (:mod:`dualmotion.retrieval.words`). Either way the top k stay exact.
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ from dualmotion.retrieval.match import Match
 from dualmotion.retrieval.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke
 from dualmotion.retrieval.timing import pace_weight, timed_curve
+from dualmotion.retrieval.trim import kept_rows, prefix_stops
 from dualmotion.retrieval.turn import heading_of
 from dualmotion.retrieval.words import matching_windows, restrict
 
@@ -75,23 +77,28 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
     start = placeable(camera.unproject_to_ground(stroke_px[:1]))[0]
     matrix = camera.view_projection @ placement_matrix(start)
     allowed = None if words is None else matching_windows(db, words)
+    trimmed = seconds is not None  # each window's best beginning, lasting what the pen drew (retrieval.trim)
+    partial = partial or trimmed
     if space == "screen":
         lam = pace_weight(stroke_px, seconds)
-        found, distances = _search(among(global_candidates(db), allowed), True, projection_query(matrix, camera),
-                                   timed_curve(stroke_px, seconds, N_SAMPLES, lam), lam, k, partial)
+        stroke, query = timed_curve(stroke_px, seconds, N_SAMPLES, lam), projection_query(matrix, camera)
+        searched = among(global_candidates(db), allowed)
+        found, distances = _search(searched, True, query, stroke, lam, k, partial)
         yaws = np.zeros(len(found))
     else:
         path = camera.unproject_to_ground(stroke_px)[:, [0, 2]]
         lam = pace_weight(path, seconds)
         stroke = timed_curve(path, seconds, N_SAMPLES, lam)
         query = ground_query(stroke, partial, turn)
-        ground = among(ground_candidates(db), allowed)
-        found, distances = _search(ground, False, query, stroke, lam, k, partial)
-        yaws = np.array([ground_yaw(ground.points[ground.row_of[w]], query) for w in found])
+        searched = among(ground_candidates(db), allowed)
+        found, distances = _search(searched, False, query, stroke, lam, k, partial)
+        yaws = np.array([ground_yaw(searched.points[searched.row_of[w]], query) for w in found])
     placements = [{"translation": [float(start[0]), 0.0, float(start[2])], "yaw": float(yaw)} for yaw in yaws]
+    stops = prefix_stops(db, searched, found, stroke, query, space == "screen", lam) if trimmed else None
     shown = global_candidates(db)
-    polylines = _polylines(shown, found, matrix, camera, yaws if space == "ground" else None)
-    return _matches(db, found, distances, polylines, placements, _speeds(shown, found))
+    rows = None if stops is None else kept_rows(db, found, stops)
+    polylines = _polylines(shown, found, matrix, camera, yaws if space == "ground" else None, rows)
+    return _matches(db, found, distances, polylines, placements, _speeds(shown, found, rows), stops=stops)
 
 
 def query_local(db, limb: str, points_px: np.ndarray, camera: Camera, k: int = 5, partial: bool = False,
@@ -232,9 +239,9 @@ def placement_matrix(translation: np.ndarray, turn: np.ndarray | None = None) ->
 
 
 def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, camera: Camera,
-               yaws: np.ndarray | None = None) -> list[np.ndarray]:
-    """The found windows' frames, each first turned by its yaw about the start, through ``matrix``
-    in canvas pixels, those behind the eye left out."""
+               yaws: np.ndarray | None = None, rows: np.ndarray | None = None) -> list[np.ndarray]:
+    """The found windows' frames (the ``rows (k, L)`` kept of them, or all), each first turned by its yaw
+    about the start, through ``matrix`` in canvas pixels, those behind the eye left out."""
     points = candidates.points[candidates.row_of[found]]
     flat = np.zeros((*points.shape[:2], 3))
     flat[..., [0, 2] if points.shape[2] == 2 else [0, 1, 2]] = points
@@ -244,25 +251,32 @@ def _polylines(candidates: Candidates, found: np.ndarray, matrix: np.ndarray, ca
     project_points(projection_query(matrix, camera), flat.reshape(-1, 3), pixels.reshape(-1, 2), w.reshape(-1))
     # One clip for all: np.clip per polyline took most of a fast query's time outside the search.
     np.clip(pixels, -FAR_PIXELS, FAR_PIXELS, out=pixels)
-    return [p[s] for p, s in zip(pixels, w > 0)]
+    shown = w > 0 if rows is None else (w > 0) & rows
+    return [p[s] for p, s in zip(pixels, shown)]
 
 
-def _speeds(candidates: Candidates, found: np.ndarray) -> np.ndarray:
+def _speeds(candidates: Candidates, found: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
     """Mean speed (m/s) along each found window's own path in ``candidates`` (a short window's repeated
-    rows add no length)."""
-    rows = candidates.row_of[found]
-    points = candidates.points[rows].astype(float)
-    length = np.linalg.norm(np.diff(points, axis=1), axis=2).sum(axis=1)
-    return length / np.maximum(candidates.times[rows, -1].astype(float), 1e-9)
+    rows add no length), over the ``rows (k, L)`` kept of it (a first stretch of rows) or all."""
+    index = candidates.row_of[found]
+    points = candidates.points[index].astype(float)
+    steps = np.linalg.norm(np.diff(points, axis=1), axis=2)
+    if rows is None:
+        return steps.sum(axis=1) / np.maximum(candidates.times[index, -1].astype(float), 1e-9)
+    last = rows.sum(axis=1) - 1
+    length = np.where(np.arange(steps.shape[1]) < last[:, None], steps, 0.0).sum(axis=1)
+    return length / np.maximum(candidates.times[index, last].astype(float), 1e-9)
 
 
-def _matches(db, found, distances, polylines, placements, speeds, paths=None) -> list[Match]:
+def _matches(db, found, distances, polylines, placements, speeds, paths=None, stops=None) -> list[Match]:
+    """The found windows as matches, each lasting its ``stops`` frames (or all of its window)."""
     paths = [None] * len(found) if paths is None else list(paths)
+    stops = db.window_frames[found] if stops is None else stops
     windows = found.tolist()
     clips = [db.clips[c] for c in db.window_clip[found].tolist()]
     return [Match(db.window_ids[w], clip.id, clip.description, start, frames, d, polyline, placement, path, speed)
             for w, clip, start, frames, d, polyline, placement, path, speed
-            in zip(windows, clips, db.window_start[found].tolist(), db.window_frames[found].tolist(),
+            in zip(windows, clips, db.window_start[found].tolist(), np.asarray(stops).tolist(),
                    distances.tolist(), polylines, placements, paths, speeds.tolist())]
 
 

@@ -362,7 +362,7 @@ def shadow(motion, profile, camera: Camera, segments: list[Segment]) -> tuple[np
 
 
 def _whole_window(db, match) -> SequenceMatch:
-    """A global match as a one-segment sequence: its whole window, placed where the match says."""
-    segment = Segment(match.clip, match.start, match.start + int(db.window_frames[db.window_index(match.window)]),
-                      match.placement)
+    """A global match as a one-segment sequence: its frames (its window's, or a timed stroke's best
+    beginning of it), placed where the match says."""
+    segment = Segment(match.clip, match.start, match.start + match.frames, match.placement)
     return SequenceMatch([segment], match.distance, match.polyline, np.inf, (match.speed,))
