@@ -275,7 +275,7 @@ def test_the_cli_queries_a_limb_on_a_body(db, tmp_path, capsys):
     assert matches[0]["window"] == "09_12@350" or matches[0]["distance"] < 1e-3
     assert main(["query", "--stage", "local", "--limb", "left_foot", "--with", "head=14_02@10",
                  "--stroke", str(stroke)]) == 1
-    assert "--with needs --body" in capsys.readouterr().err
+    assert "--with and --body-frames need --body" in capsys.readouterr().err
     assert main(["query", "--stage", "local", "--limb", "left_foot", "--body", "05_01@0", "--with", "head",
                  "--stroke", str(stroke)]) == 1
     assert "LIMB=CLIP@START" in capsys.readouterr().err

@@ -28,6 +28,9 @@ def register(subparsers) -> None:
                "dualmotion compose --design long.json --follow stroke.json -o long.glb")
     parser.add_argument("--global", dest="global_window", metavar="CLIP@START",
                         help="the window that gives the body and its path")
+    parser.add_argument("--frames", type=int, metavar="N",
+                        help="with --global: the window's first N frames only (a timed stroke's match lasts what "
+                             "the pen drew: dualmotion query --json gives its frames)")
     parser.add_argument("--design", type=Path, metavar="DESIGN.json",
                         help='instead of --global: a sequence of clip segments, {"segments": [{"clip", "start", '
                              '"stop", "placement"}, ...], "limbs": {LIMB: [{"window", "at", "frames"?}, ...]}}, '
@@ -59,8 +62,9 @@ def run(args: argparse.Namespace) -> None:
     limbs = {limb: getattr(args, limb) for limb in LIMBS if getattr(args, limb)}
     if (args.global_window is None) == (args.design is None):
         raise CompositionError("give the body as --global CLIP@START or a sequence as --design DESIGN.json, one of them")
-    if args.design is not None and limbs:
-        raise CompositionError("limbs (--left-hand, ...) go with --global; a --design gives its own \"limbs\"")
+    if args.design is not None and (limbs or args.frames is not None):
+        raise CompositionError("limbs (--left-hand, ...) and --frames go with --global; a --design gives its own "
+                               "\"limbs\" and segments")
     follow = None if args.follow is None else drawn_stroke(args.follow)
     limbs_follow = dict(_limb_stroke(given) for given in args.follow_limbs)
     db = open_database(args.db)
@@ -76,7 +80,7 @@ def run(args: argparse.Namespace) -> None:
         made = design_composition(db, design if args.balance else replace(design, balance=False), str(args.design))
     else:
         made = composition(db, Design(args.global_window, limbs=limbs, follow=follow, limbs_follow=limbs_follow,
-                                      balance=args.balance))
+                                      balance=args.balance, frames=args.frames))
     motion = made.motion
     write(motion, args.output)
     print(f"wrote {args.output}: {motion.n_frames} frames at {motion.fps:g} fps ({motion.name})")

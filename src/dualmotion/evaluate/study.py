@@ -117,7 +117,7 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
 
     # Both interfaces judge limb windows as they will move on the chosen body, and the user
     # takes the shadow that looks most like the reference in the view they drew in.
-    chosen = Design(body.window, body.placement)
+    chosen = Design(body.window, body.placement, frames=body.frames)  # a timed stroke's: as long as drawn
     profile = db.profile_of(db.window_index(body.window))
     body_balance = outside_frames(compose(db, chosen), profile)[::-1]
     local_view = user_local_camera(reference.limb, reference.limb_body, rng)
@@ -134,7 +134,7 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
         limb = pick_shadow(limbs, mind)
         # What the same stroke finds on the reference's own body: the part of a miss the body explains.
         on_truth = query(Design(reference.design.global_window, reference.design.placement))
-        design = Design(body.window, body.placement, {reference.limb: limb.window})
+        design = chosen.with_limb(reference.limb, limb.window)
         motion = compose(db, design)
         errors = motion_errors(_held(motion, reference.motion.n_frames), reference.motion)
         trials.append(Trial(reference.name, user, interface, body.window, limb.window,

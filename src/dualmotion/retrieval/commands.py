@@ -80,6 +80,8 @@ def _common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--body", metavar="CLIP@START",
                         help="local stage: the body window the limb will be grafted onto; each window's limb is "
                              "then taken as it moves once grafted (without it, on its own clip's torso)")
+    parser.add_argument("--body-frames", type=int, metavar="N",
+                        help="with --body: its window's first N frames only (a timed global match's frames)")
     parser.add_argument("--with", dest="with_limbs", action="append", default=[], metavar="LIMB=CLIP@START",
                         help="with --body: a limb already chosen for the design (repeatable)")
     parser.add_argument("--no-balance", dest="balance", action="store_false",
@@ -201,8 +203,8 @@ def _span(given: str | None) -> tuple[int, int] | None:
 def _design(args: argparse.Namespace) -> Design | None:
     """The design ``--body`` and ``--with`` name (local stage), or None."""
     if args.body is None:
-        if args.with_limbs:
-            raise CompositionError("--with needs --body: the limbs are chosen for a body")
+        if args.with_limbs or args.body_frames is not None:
+            raise CompositionError("--with and --body-frames need --body: the limbs are chosen for a body")
         return None
     if args.stage != "local":
         raise CompositionError("--body is for --stage local: the global stage chooses the body")
@@ -212,7 +214,7 @@ def _design(args: argparse.Namespace) -> Design | None:
         if not equals or not window:
             raise CompositionError(f"--with {given!r}: give LIMB=CLIP@START, for example left_hand=14_02@10")
         limbs[limb] = window
-    return Design(args.body, limbs=limbs, balance=args.balance)
+    return Design(args.body, limbs=limbs, balance=args.balance, frames=args.body_frames)
 
 
 def _limb(args: argparse.Namespace) -> str:

@@ -10,9 +10,9 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, BaseModel, Field, JsonValue, StringConstraints, model_serializer, model_validator
 
-from dualmotion.server.models import (MAX_MATCHES, MAX_SEGMENTS, Camera, DesignChoice, GlobalChoice, KeptTimes, Limb,
-                                      Matches, Metres, Mode, Natural, Piece, Placement, Segments, SequenceDesign,
-                                      Speed, Stage, Stroke, Strict, WindowId)
+from dualmotion.server.models import (MAX_MATCHES, MAX_SEGMENTS, BodyFrames, Camera, DesignChoice, GlobalChoice,
+                                      KeptTimes, Limb, Matches, Metres, Mode, Natural, Piece, Placement, Segments,
+                                      SequenceDesign, Speed, Stage, Stroke, Strict, WindowId)
 from dualmotion.sketch.stroke import MAX_STROKE_POINTS
 
 # The page's own view state (orbit target, distances, ...): small by nature.
@@ -40,9 +40,11 @@ class LimbState(Strict):
 
 
 class GlobalState(LimbState):
-    """The body's stage: a limb's state, and where the chosen window is placed."""
+    """The body's stage: a limb's state, where the chosen window is placed, and how many of its first
+    frames it keeps (a timed stroke's match; all of them if left out)."""
 
     placement: Placement
+    frames: BodyFrames = None
 
 
 class SequenceShadow(Strict):
@@ -170,7 +172,8 @@ class DesignState(Strict):
         if self.global_ is None:
             return None
         follows = self.follow and self.mode == "two-stage"
-        return DesignChoice(global_=GlobalChoice(window=self.global_.window, placement=self.global_.placement),
+        return DesignChoice(global_=GlobalChoice(window=self.global_.window, placement=self.global_.placement,
+                                                 frames=self.global_.frames),
                             limbs={limb: s.window for limb, s in self.limbs.items()},
                             follow=_followed(self.global_.stroke, self.global_.camera) if follows else None,
                             limbs_follow=_limbs_followed(self.limbs) if follows else {}, balance=self.balance)

@@ -115,7 +115,7 @@ def _design(db: Database, choice: models.DesignChoice | None) -> Design | None:
         return None
     check_windows(db, choice)
     return Design(choice.global_.window, choice.global_.placement.model_dump(), dict(choice.limbs),
-                  *followed(choice), balance=choice.balance)
+                  *followed(choice), balance=choice.balance, frames=choice.global_.frames)
 
 
 def followed(design: models.DesignChoice | models.SequenceDesign) -> tuple[DrawnStroke | None, dict[str, DrawnStroke]]:

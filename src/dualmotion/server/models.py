@@ -117,9 +117,16 @@ class GlobalQuery(StrokeQuery):
     space: Space = "screen"
 
 
+# A body's frames, when a timed stroke's match keeps only its window's first ones (left out: all of them).
+BodyFrames = Annotated[int | None, Field(strict=True, ge=2, le=100_000, exclude_if=lambda frames: frames is None,
+                                         description="the window's first frames the body keeps (a timed "
+                                                     "stroke's match: as long as the pen drew); all if left out")]
+
+
 class GlobalChoice(Strict):
     window: WindowId
     placement: Placement = Placement()
+    frames: BodyFrames = None
 
 
 class FollowStroke(Strict):

@@ -26,8 +26,12 @@ export function choiceOf(state) {
   }
   if (!state.global) return null;
   const limbs = Object.fromEntries(Object.entries(state.limbs).map(([limb, r]) => [limb, r.window]));
-  return { global: { window: state.global.window, placement: state.global.placement }, limbs, ...balance };
+  return { global: bodyOf(state.global), limbs, ...balance };
 }
+
+/** The body a global match or state names: its window, its placement, and the frames it keeps (a
+ * timed stroke's match lasts what the pen drew; a design saved before that keeps them all). */
+export const bodyOf = ({ window, placement, frames }) => ({ window, placement, ...(frames ? { frames } : {}) });
 
 /** The state's choice with one candidate swapped in, for the body (`kind: 'global'`: a window or a
  * sequence) or a limb. */
@@ -37,7 +41,7 @@ export function choiceWith(state, context, match) {
   if (match.limb) return { segments: match.segments, limbs: match.limbs, ...balance };
   if (match.segments) return choiceOf({ ...state, global: null, sequence: sequenceWith(state, match.segments) });
   if (context.kind === 'global') {
-    return { global: { window: match.window, placement: match.placement }, limbs: choice?.limbs ?? {}, ...balance };
+    return { global: bodyOf(match), limbs: choice?.limbs ?? {}, ...balance };
   }
   return { ...choice, limbs: { ...choice.limbs, [context.limb]: match.window } };
 }

@@ -11,7 +11,7 @@ import { LIMB_NAMES, anchoring, context, contextCamera, found } from './context.
 import { commit } from './design_state.js';
 import { extendedStroke, followFor } from './follow.js';
 import { LiveQuery } from './live_query.js';
-import { sequenceWith } from './motions.js';
+import { bodyOf, sequenceWith } from './motions.js';
 import { track } from './page.js';
 import { strokeTimes } from './pace_controls.js';
 import { query } from './queries.js';
@@ -129,7 +129,7 @@ async function endStroke(page, points) {
     toast('The limbs over the long path were left out: a path of one window takes limbs of one window.');
   }
   if (s.context.kind === 'global') {
-    page.state = { ...state, sequence: null, global: { ...entry, placement: best.placement }, follow: followFor(state) };
+    page.state = { ...state, sequence: null, global: { ...entry, ...bodyOf(best) }, follow: followFor(state) };
   }
   else page.state = { ...state, limbs: { ...state.limbs, [s.context.limb]: entry } };
   commit(page, s.context.kind === 'global' ? 'Path stroke' : `${LIMB_NAMES[s.context.limb]} stroke`);
