@@ -121,19 +121,23 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
     profile = db.profile_of(db.window_index(body.window))
     body_balance = outside_frames(compose(db, chosen), profile)[::-1]
     local_view = user_local_camera(reference.limb, reference.limb_body, rng)
-    strokes = (_stroke(local_view, reference.limb_body, rng, noise, timed, db.fps),
-               _stroke(view, reference.limb_world, rng, noise, timed, db.fps))
+    # The limb is drawn over the frames the chosen body plays (a timed stroke's match lasts what the pen
+    # drew, so it may be shorter than the reference).
+    seen = slice(0, body.frames)
+    strokes = (_stroke(local_view, reference.limb_body[seen], rng, noise, timed, db.fps),
+               _stroke(view, reference.limb_world[seen], rng, noise, timed, db.fps))
     queries = (lambda body: query_local(db, reference.limb, strokes[0][0], local_view, k=K, design=body,
                                         times=strokes[0][1], words=limb_word),
                lambda body: query_one_stage_limb(db, reference.limb, strokes[1][0], view, k=K, design=body,
                                                  times=strokes[1][1], words=limb_word))
-    minds = (local_view.project(reference.limb_body)[0], view.project(reference.limb_world)[0])
+    minds = (local_view.project(reference.limb_body[seen])[0], view.project(reference.limb_world[seen])[0])
     trials = []
     for interface, query, mind in zip(INTERFACES, queries, minds):
         limbs = query(chosen)
         limb = pick_shadow(limbs, mind)
         # What the same stroke finds on the reference's own body: the part of a miss the body explains.
-        on_truth = query(Design(reference.design.global_window, reference.design.placement))
+        on_truth = query(Design(reference.design.global_window, reference.design.placement,
+                                frames=min(body.frames, reference.motion.n_frames)))
         design = chosen.with_limb(reference.limb, limb.window)
         motion = compose(db, design)
         errors = motion_errors(_held(motion, reference.motion.n_frames), reference.motion)
