@@ -21,9 +21,11 @@ from dualmotion.compose import Design
 from dualmotion.database import LIMBS
 from dualmotion.errors import DatabaseError, StrokeError
 from dualmotion.retrieval import query_global, query_local, query_one_stage_limb
+from dualmotion.retrieval.bounds import summarise, timed_end_bound
 from dualmotion.retrieval.candidates import path_length
 from dualmotion.retrieval.frechet import frechet
 from dualmotion.retrieval.grafted import grafted_candidates
+from dualmotion.retrieval.queries import ground_query
 from dualmotion.retrieval.index import ground_candidates, world_limb_candidates
 from dualmotion.retrieval.sequence import (PACE_FLOOR, _pace, _part_options, _row, paces_asked, query_sequence,
                                           transition_costs)
@@ -337,3 +339,23 @@ def test_an_unknown_word_is_refused_with_words_that_would_match(db):
         matching_windows(db, ["wlak"])
     with pytest.raises(DatabaseError, match=r"words\[1\] is '  ': give a word"):
         matching_windows(db, ["walk", "  "])
+
+
+def test_the_timed_end_bound_never_exceeds_a_windows_partial_distance(db):
+    # The bound reads each window's distance from the start and time against the stroke's last point's
+    # (retrieval.bounds.timed_end_bound): it must never pass the true partial distance, whatever the
+    # limit it narrows its reading by.
+    rng = np.random.default_rng(77)
+    ground = ground_candidates(db)
+    camera = global_view(rng)
+    points, seconds = global_stroke(db, rng, camera)
+    stroke_px, clean = clean_timed_stroke(points[:40], seconds[:40])
+    path = camera.unproject_to_ground(stroke_px)[:, [0, 2]]
+    lam = weight(path, clean)
+    stroke = timed(path, clean, lam)
+    summary = summarise(stroke, False, ground_query(stroke, True, True), lam)
+    exact = ground_distances(db, stroke, lam, True) ** 2
+    for w in rng.choice(db.n_windows, 300, replace=False):
+        row = ground.row_of[w]
+        for limit in (np.inf, exact[w], 0.25 * exact[w]):
+            assert timed_end_bound(ground.points[row], ground.times[row], summary, limit) <= exact[w] * (1 + 1e-9)

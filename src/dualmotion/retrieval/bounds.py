@@ -24,7 +24,10 @@ coupling must pair:
 - for a timed stroke (:mod:`dualmotion.retrieval.timing`), the last points'
   times too: the stroke's last point at its time against the window's last
   frame at its duration (full mode), or against none later than its
-  duration (partial mode, when the stroke has lasted longer).
+  duration (partial mode, when the stroke has lasted longer); and for a
+  timed partial stroke on the ground, its last point against every point of
+  the window in distance from the start and in time
+  (:func:`timed_end_bound`: the prefix ends at one of them).
 
 Features are ``(low, high)`` intervals (see :mod:`dualmotion.retrieval.index`):
 
@@ -129,6 +132,34 @@ def turned_prefix_bound(path, f, summary) -> float:
         x, z = turn_ground(f[8 + 4 * (corner & 1)], f[10 + 4 * (corner >> 1)], turn)
         x0, x1, z0, z1 = min(x0, x), max(x1, x), min(z0, z), max(z1, z)
     return _shrink(_sticks_out(summary, x0, z0, x1, z1), summary[9])
+
+
+@njit(cache=True)
+def timed_end_bound(path, times, summary, limit) -> float:
+    """Squared bound for ground window ``path`` (``(n, 2)`` from the origin, reached at ``times``) placed at
+    the start of a timed partial stroke: the stroke's last point is paired with the prefix's last, whose
+    distance from the start is that of some point of the path (no turn changes it) and whose time is
+    that point's; by the triangle inequality (both start at the stroke's start) the pair is at least
+    as far apart as those distances differ, and as their times do. So a window that, by the time the
+    pen stopped, is much farther from the start than the pen got, or much nearer (a faster one, a
+    slower one), is out, with no curve made. Only the points within ``limit`` of the stroke's last time
+    are read one by one: the nearest one earlier and the nearest later are as near in time as any
+    beyond them.
+    """
+    reach, end, lam = math.hypot(summary[2], summary[3]), summary[12], summary[13]
+    leash = math.sqrt(limit)
+    lo = np.searchsorted(times, (end - leash) / lam)
+    hi = np.searchsorted(times, (end + leash) / lam, side="right")
+    bound = np.inf
+    for j in range(lo, hi):
+        gap = reach - math.hypot(path[j, 0], path[j, 1])
+        late = lam * times[j] - end
+        bound = min(bound, gap * gap + late * late)
+    for j in (lo - 1, hi):
+        if 0 <= j < path.shape[0]:
+            late = lam * times[j] - end
+            bound = min(bound, late * late)
+    return _shrink(bound, summary[9])
 
 
 @njit(cache=True)

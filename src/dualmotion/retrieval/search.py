@@ -36,7 +36,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from dualmotion.retrieval.bounds import CHUNKS, lower_bound, path_within, summarise, turned_prefix_bound
+from dualmotion.retrieval.bounds import (CHUNKS, lower_bound, path_within, summarise, timed_end_bound,
+                                         turned_prefix_bound)
 from dualmotion.retrieval.candidates import arc_lengths, ground_curve, path_length, project_path, stamp
 from dualmotion.retrieval.frechet import frechet_within, gap
 from dualmotion.sketch.stroke import resample_along
@@ -90,6 +91,8 @@ def search(points, times, features, leaf_features, leaf_start, original, project
     summary = how[6]
     with cores_for(len(rows) * BOUND_NS):
         bound = _bounds(features, rows, project, query, summary, partial, limit)
+        if not project and partial and lam > 0:  # the cheaper first: the turned bound reads every point
+            _tighten_timed(points, times, rows, bound, limit, summary)
         if not project and query[4] != 0 and partial:
             _tighten_turned(points, features, rows, bound, limit, summary)
     with cores_for(np.count_nonzero(bound <= limit) * CANDIDATE_NS):
@@ -233,6 +236,14 @@ def _tighten_turned(points, features, rows, bound, limit, summary):
     for i in prange(len(rows)):
         if bound[i] <= limit:
             bound[i] = max(bound[i], turned_prefix_bound(points[rows[i]], features[rows[i]], summary))
+
+
+@njit(parallel=True, cache=True)
+def _tighten_timed(points, times, rows, bound, limit, summary):
+    """Raise the bounds (those not already above ``limit``) of ground windows against a timed partial stroke."""
+    for i in prange(len(rows)):
+        if bound[i] <= limit:
+            bound[i] = max(bound[i], timed_end_bound(points[rows[i]], times[rows[i]], summary, limit))
 
 
 @njit(parallel=True, cache=True)
