@@ -83,7 +83,9 @@ def test_the_api_answers_compose_and_save_the_frames_a_timed_match_keeps(db, cli
     assert bvh.status_code == 200 and f"Frames: {best['frames']}" in bvh.text
     too_many = {**choice, "global": {**choice["global"], "frames": 100_000}}
     refused = client.post("/api/compose", json=too_many)
-    assert refused.status_code == 422 and "frames, not 100000" in refused.json()["detail"]
+    assert refused.status_code == 422
+    assert refused.json()["detail"] == f"global.frames is 100000: window {best['window']} has " \
+                                       f"{db.window_frames[db.window_index(best['window'])]} frames"
     # A design keeps them with its state, and its motion is those frames.
     design = client.post("/api/designs", json={}).json()
     state = {"global": {"window": best["window"], "placement": best["placement"], "frames": best["frames"],
@@ -92,6 +94,11 @@ def test_the_api_answers_compose_and_save_the_frames_a_timed_match_keeps(db, cli
     saved = client.post(f"/api/designs/{design['id']}/steps", json={"base_revision": design["revision"], "state": state})
     assert saved.status_code == 200, saved.text
     assert saved.json()["state"]["global"]["frames"] == best["frames"]
+    kept = saved.json()["revision"]
+    wrong = client.post(f"/api/designs/{design['id']}/steps",
+                        json={"base_revision": kept, "state": {"global": {**state["global"], "frames": 100_000}}})
+    assert wrong.status_code == 422 and "global.frames is 100000" in wrong.json()["detail"]
+    assert client.get(f"/api/designs/{design['id']}").json()["revision"] == kept  # nothing stored
     motion = client.get(f"/api/designs/{design['id']}/motion")
     assert motion.status_code == 200 and motion.json()["frames"] == best["frames"]
 
