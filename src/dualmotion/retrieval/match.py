@@ -12,7 +12,8 @@ class Match:
     """A window retrieved for a stroke.
 
     ``description`` is its clip's (``''`` when the database has none);
-    ``frames`` how long its motion is (a window's, or all of a shorter clip's);
+    ``frames`` how long its motion is (a window's, all of a shorter clip's, or for a timed global
+    query the first frames it keeps: :mod:`~dualmotion.retrieval.trim`);
     ``distance`` the Fréchet distance to the stroke (pixels, or metres for
     a ground-space query); ``polyline (P, 2)`` the placed candidate's frames
     in the stroke's canvas pixels, for drawing its shadow (points behind the
