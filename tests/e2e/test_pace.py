@@ -1,5 +1,5 @@
-"""A stroke says how fast: the same shape drawn slowly and drawn quickly brings back a walk and a run, and
-the caption gives their speeds; with Timing off the pace is left to the shape; action words narrow the search."""
+"""A stroke says how fast: the same shape drawn slowly and drawn quickly brings back a walk and a run, each
+lasting what the pen drew, and the caption gives their speeds; with Timing off the pace is left to the shape; action words narrow the search."""
 
 from __future__ import annotations
 
@@ -36,6 +36,7 @@ def test_the_same_shape_drawn_slowly_and_quickly_brings_a_walk_and_a_run(browser
     drawn(page, 0.9)
     fast = chosen(server, page)
     fast_caption = caption.inner_text()
+    played = state(page)["frames"]
 
     # The strokes kept their pointer times: one took about three times as long as the other.
     slow_seconds, fast_seconds = (np.ptp(s["times"]) for s in (slow, fast))
@@ -45,6 +46,12 @@ def test_the_same_shape_drawn_slowly_and_quickly_brings_a_walk_and_a_run(browser
     assert first_slow["speed"] < 1.8 < 2.4 < first_fast["speed"], (first_slow, first_fast)
     for text, match in ((slow_caption, first_slow), (fast_caption, first_fast)):
         assert text.startswith("Chosen: ") and f"{match['speed']:.1f} m/s" in text, text
+    # Each body lasts what the pen drew (its window's best beginning), and the player plays those frames.
+    fps = server.get("api/info").json()["fps"]
+    for body, seconds in ((slow, slow_seconds), (fast, fast_seconds)):
+        assert body["frames"] == body["matches"][0]["frames"]
+        assert abs(body["frames"] / fps - seconds) <= 0.3 * seconds + 0.1, (body["frames"], seconds)
+    assert played == fast["frames"]
     assert page.errors == []
     page.context.close()
 
