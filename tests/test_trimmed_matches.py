@@ -12,6 +12,7 @@ from dualmotion.cli import main
 from dualmotion.compose import Design, compose
 from dualmotion.errors import CompositionError
 from dualmotion.io import read_bvh
+from dualmotion.motion.mass import centre_of_mass
 from dualmotion.retrieval import query_global, query_local
 from dualmotion.retrieval.trim import SHORTEST
 from dualmotion.sketch import Orbit, local_camera
@@ -125,3 +126,18 @@ def test_the_cli_queries_limbs_on_a_windows_first_frames(tmp_path, capsys):
     assert main(["query", "--stage", "local", "--limb", "left_hand", "--body", "16_15@0", "--body-frames", "40",
                  "--stroke", str(stroke), "--json", "-k", "2"]) == 0
     assert [len(m["path"]) for m in json.loads(capsys.readouterr().out)] == [40, 40]
+
+
+@pytest.mark.parametrize("space", ["ground", "screen"])
+def test_a_trimmed_shadow_is_the_motion_its_choice_composes(db, space):
+    # Each of the five shadows shows the centre of mass of the body that choosing it composes, frame for
+    # frame (a short clip's rows repeat its frames at an even pace), and ends where that body does.
+    points, seconds = short_walk()
+    for match in query_global(db, points, CAMERA, space, k=5, times=seconds):
+        w = db.window_index(match.window)
+        motion = compose(db, Design(match.window, match.placement, frames=match.frames))
+        assert motion.n_frames == match.frames
+        com = centre_of_mass(motion.global_positions(), db.profile_of(w)) * [1.0, 0.0, 1.0]
+        rows = np.arange(db.window_length) * db.window_frames[w] // db.window_length
+        expected = CAMERA.project(com[rows[rows < match.frames]])[0]
+        assert np.abs(expected - match.polyline).max() < 0.5, match.window  # the stored centre of mass is float32
