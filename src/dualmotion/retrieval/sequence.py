@@ -69,6 +69,7 @@ from dualmotion.retrieval.kept import recent
 from dualmotion.retrieval.queries import (_check_k, _search, among, ground_query, placeable,
                                           query_global)
 from dualmotion.retrieval.timing import pace_weight
+from dualmotion.retrieval.trim import SHORTEST  # frames: a segment is at least this long, as a trimmed body
 from dualmotion.retrieval.viterbi import k_best, outside_bound
 from dualmotion.retrieval.words import matching_windows
 from dualmotion.sketch.camera import FAR_PIXELS, Camera
@@ -77,7 +78,6 @@ from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke
 
 CANDIDATES = 64  # windows kept per part: enough that one keeps the pace of its neighbours (32 changed speed by
 # over 1.5x at 6-7 % of junctions, 64 at 4-4.5 %, and found a cheaper chain for 3 of 4 20 s strokes)
-SHORTEST = 10  # frames: a segment is at least this long (a third of a second)
 VELOCITY_TIME = 0.1  # seconds: velocities weigh in the transition cost as offsets over this long
 HEADING_METRES = 0.5  # a turn at a junction costs as much as a step this far sideways per radian
 PACE_TIME = 0.5  # seconds each side of a junction over which its pace (ground speed) is measured

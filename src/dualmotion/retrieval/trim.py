@@ -22,7 +22,7 @@ from dualmotion.retrieval.frechet import best_prefix
 from dualmotion.retrieval.index import Candidates
 from dualmotion.sketch.stroke import N_SAMPLES
 
-SHORTEST = 10  # frames: a trimmed body lasts at least a third of a second, as a sequence's segment does
+SHORTEST = 10  # frames: a trimmed body, or a sequence's segment, lasts at least a third of a second
 
 
 def prefix_stops(db, candidates: Candidates, found: np.ndarray, stroke: np.ndarray, query: np.ndarray,

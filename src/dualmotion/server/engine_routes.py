@@ -138,9 +138,10 @@ def window_motion(window_id: str, db: Db, x: Coordinate = 0.0, z: Coordinate = 0
 def check_windows(db: Database, choice: models.DesignChoice) -> None:
     """404 naming the first window of ``choice`` the database does not have; 422 for a body keeping more
     frames than its window has."""
-    for window in [choice.global_.window, *choice.limbs.values()]:
+    has = int(db.window_frames[window_index(db, choice.global_.window)])
+    for window in choice.limbs.values():
         window_index(db, window)
-    frames, has = choice.global_.frames, int(db.window_frames[window_index(db, choice.global_.window)])
+    frames = choice.global_.frames
     if frames is not None and frames > has:
         raise HTTPException(422, f"global.frames is {frames}: window {choice.global_.window} has {has} frames")
 
