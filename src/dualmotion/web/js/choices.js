@@ -26,7 +26,7 @@ export function choose(page, i) {
   const { state } = page;
   if (match.limb) page.state = { ...state, sequence: { ...state.sequence, limbs: { ...state.sequence.limbs, [c.limb]: { ...r, pieces: match.limbs[c.limb] } } } };
   else if (match.segments) page.state = { ...state, sequence: sequenceWith(state, match.segments) };
-  else if (c.kind === 'global') page.state = { ...state, global: { ...r, frames: undefined, ...bodyOf(match) } };
+  else if (c.kind === 'global') page.state = { ...state, global: { ...r, ...bodyOf(match) } };
   else page.state = { ...state, limbs: { ...state.limbs, [c.limb]: { ...r, window: match.window } } };
   commit(page, `Choose ${c.kind === 'global' ? 'path' : LIMB_NAMES[c.limb]} candidate ${i + 1}`);
 }

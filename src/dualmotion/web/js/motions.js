@@ -31,7 +31,7 @@ export function choiceOf(state) {
 
 /** The body a global match or state names: its window, its placement, and the frames it keeps (a
  * timed stroke's match lasts what the pen drew; a design saved before that keeps them all). */
-export const bodyOf = ({ window, placement, frames }) => ({ window, placement, ...(frames ? { frames } : {}) });
+export const bodyOf = ({ window, placement, frames }) => ({ window, placement, frames }); // JSON leaves out frames: undefined
 
 /** The state's choice with one candidate swapped in, for the body (`kind: 'global'`: a window or a
  * sequence) or a limb. */
