@@ -61,7 +61,8 @@ def part_cuts(path: np.ndarray, seconds: np.ndarray | None, window_seconds: floa
     if within is None:  # parts lasting longer than any window would come back faster than drawn
         raise StrokeError(f"the stroke lasts {seconds[-1] - seconds[0]:.0f} s over {arc[-1]:.0f} m on the ground: "
                           f"a sequence of at most {MAX_PARTS} clips keeps the pen's pace for about "
-                          f"{MAX_PARTS * limit:.0f} s; draw it faster, give a time_scale under 1, or leave its times out")
+                          f"{MAX_PARTS * limit:.0f} s; draw it faster, give a time_scale under 1, "
+                          "or leave its times out")
     n = len(within) - 1
     low, high = 0.0, 1.0
     while high - low > 1e-6 * high:  # the least load that n parts carry

@@ -46,7 +46,8 @@ def list_designs(store: Store) -> list[dict]:
 
 
 @router.post("", response_model=design_models.Design, status_code=201)
-def create_design(store: Store, body: design_models.NewDesign = design_models.NewDesign(), mode: models.Mode = "two-stage") -> dict:
+def create_design(store: Store, body: design_models.NewDesign = design_models.NewDesign(),
+                  mode: models.Mode = "two-stage") -> dict:
     """A new, empty design (the body may be left out) in ``mode`` (query parameter, two-stage by default):
     its first state carries the mode, so a design kept before its first stroke, or undone back to
     it, reopens in the mode it was made in."""

@@ -48,8 +48,9 @@ def query(body: models.SequenceQuery, db: Db) -> dict:
     start = perf_counter()
     points, camera = np.asarray(body.points), _camera(body.camera)
     if body.limb is None:
-        check_duration(points, drawn(body)["times"], body.time_scale)
-        sequences = fitting(db, query_sequence(db, points, camera, k=body.k, partial=body.partial, **drawn(body)))
+        how = drawn(body)
+        check_duration(points, how["times"], body.time_scale)
+        sequences = fitting(db, query_sequence(db, points, camera, k=body.k, partial=body.partial, **how))
     else:
         check_length(db, body.design.segments)
         sequences = query_limb_sequence(db, body.limb, points, camera, sequence_design(body.design),
