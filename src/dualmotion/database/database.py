@@ -118,23 +118,26 @@ class Database:
         raise DatabaseError(f"unknown window {window_id!r}: windows of clip {clip!r} start at frames "
                             f"0, {self.stride}, ... up to {last - last % self.stride}, not {start!r}")
 
-    def window_rows(self) -> np.ndarray:
+    def window_rows(self, frames: int | None = None) -> np.ndarray:
         """Rows ``(W, L)`` of every window's frames in the per-frame arrays; a short window's
         ``n`` frames at an even pace, first and last included (row ``t`` is frame ``t n // L``).
+        With ``frames``, ``(W, frames)`` rows of each window's first ``frames`` frames (all of a
+        shorter one's, at an even pace): the beginnings a timed stroke is matched to.
 
         >>> rows = db.window_rows()[db.window_index("09_03@0")]  # a clip of 32 frames  # doctest: +SKIP
         >>> (rows - rows[0])[:6].tolist(), int(rows[-1] - rows[0])                       # doctest: +SKIP
         ([0, 0, 0, 0, 1, 1], 31)
         """
+        length = self.window_length if frames is None else frames
         offsets = np.array([c.frame_offset for c in self.clips], np.int64)
         first = offsets[self.window_clip] + self.window_start
-        steps = np.arange(self.window_length) * self.window_frames[:, None] // self.window_length
+        steps = np.arange(length) * np.minimum(self.window_frames, length)[:, None] // length
         return first[:, None] + steps
 
-    def global_trajectories(self) -> np.ndarray:
+    def global_trajectories(self, frames: int | None = None) -> np.ndarray:
         """Ground-plane ``(x, z)`` of the centre of mass ``(W, L, 2)``, each window
-        starting at the origin."""
-        path = self.com[self.window_rows()][..., [0, 2]]
+        starting at the origin (``(W, frames, 2)`` of its first ``frames``, as :meth:`window_rows`)."""
+        path = self.com[self.window_rows(frames)][..., [0, 2]]
         return path - path[:, :1]
 
     def limb_trajectories(self, limb: str) -> np.ndarray:
