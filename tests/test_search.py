@@ -194,8 +194,8 @@ class Copies:
         self.window_length, self.fps = 100, 30.0
         self.clips = [type("Clip", (), {"id": f"c{w}", "description": ""}) for w in range(self.n_windows)]
 
-    def global_trajectories(self):
-        return self.paths
+    def global_trajectories(self, frames=None):
+        return self.paths[:, :frames]
 
 
 def test_ties_go_to_the_earlier_window():

@@ -31,6 +31,7 @@ from dualmotion.retrieval.sequence import (PACE_FLOOR, _pace, _part_options, _ro
                                           transition_costs)
 from dualmotion.retrieval.stroke_parts import MAX_PARTS, PART, PART_TIME, part_cuts, timed_parts
 from dualmotion.retrieval.timing import TIME_WEIGHT, window_times
+from dualmotion.retrieval.trim import lasting
 from dualmotion.retrieval.turn import heading_of, prefix_heading
 from dualmotion.retrieval.words import matching_windows
 from dualmotion.sketch import Orbit, local_camera
@@ -156,23 +157,43 @@ def test_timed_global_equals_brute_force(db, seed, space):
         points, seconds = points[:50], seconds[:50]
     stroke_px, clean = clean_timed_stroke(points, seconds)
     matches = query_global(db, points, camera, space, 5, partial, times=seconds)
-    # Whole or partial, a timed stroke is matched to each window's best beginning (retrieval.trim).
+    # A whole timed stroke is matched whole to each window's first frames, as many as the pen drew
+    # (to within a tenth), a partial one to each window's best beginning (retrieval.trim).
+    frames = None if partial else lasting(db, clean[-1])
+    assert partial or frames is not None  # the stroke is drawn in less than a window's time
     if space == "ground":
         path = camera.unproject_to_ground(stroke_px)[:, [0, 2]]
         lam = weight(path, clean)
-        assert_same(db, matches, ground_distances(db, timed(path, clean, lam), lam, True), 5)
-        return
-    lam = weight(stroke_px, clean)
-    start = camera.unproject_to_ground(stroke_px[:1])[0]
-    pixels, front = projected(on_ground(db.global_trajectories().astype(float)) + start, camera)
-    times = window_times(db.window_frames, db.window_length, db.fps)
-    assert_same(db, matches, distances(timed(stroke_px, clean, lam), pixels, front, times, lam, True), 5)
+        assert_same(db, matches, ground_distances(db, timed(path, clean, lam), lam, partial, frames), 5)
+    else:
+        lam = weight(stroke_px, clean)
+        start = camera.unproject_to_ground(stroke_px[:1])[0]
+        length = frames or db.window_length
+        paths = prefixes(db, length)
+        pixels, front = projected(on_ground(paths.astype(float)) + start, camera)
+        times = window_times(np.minimum(db.window_frames, length), length, db.fps)
+        assert_same(db, matches, distances(timed(stroke_px, clean, lam), pixels, front, times, lam, partial), 5)
+    kept = np.minimum([db.window_frames[db.window_index(m.window)] for m in matches], frames or db.window_length)
+    assert partial or [m.frames for m in matches] == kept.tolist()
 
 
-def ground_distances(db, stroke: np.ndarray, lam: float, partial: bool) -> np.ndarray:
+def prefixes(db, frames: int) -> np.ndarray:
+    """``(W, frames, 2)`` every window's centre of mass on the ground over its first ``frames`` frames
+    (all of a shorter one's, at an even pace), from where it starts: read from the clips' own frames."""
+    paths = np.empty((db.n_windows, frames, 2))
+    for w in range(db.n_windows):
+        c, start = int(db.window_clip[w]), int(db.window_start[w])
+        first = db.clips[c].frame_offset + start
+        real = min(frames, int(db.window_frames[w]))
+        com = db.com[first + np.arange(frames) * real // frames][:, [0, 2]]
+        paths[w] = com - com[0]
+    return paths
+
+
+def ground_distances(db, stroke: np.ndarray, lam: float, partial: bool, frames: int | None = None) -> np.ndarray:
     """Every window's distance to a timed ground stroke: its index curve (float32, as the kernels read
-    it) turned to the stroke and placed at its start, each point at its time."""
-    ground = ground_candidates(db)
+    it; of its first ``frames``) turned to the stroke and placed at its start, each point at its time."""
+    ground = ground_candidates(db, frames)
     curves, times = ground.points[ground.row_of].astype(float), ground.times[ground.row_of].astype(float)
     reach = path_length(stroke) if partial else np.inf
     yaws = heading_of(stroke - stroke[0], N - 1) - np.array([prefix_heading(c, path_length(c), reach) for c in curves])
@@ -181,14 +202,18 @@ def ground_distances(db, stroke: np.ndarray, lam: float, partial: bool) -> np.nd
     return np.array([frechet(stroke, np.column_stack([c, lam * t]), partial) for c, t in zip(placed, times)])
 
 
-def test_ground_times_are_each_windows_frame_times_resampled_with_its_path(db):
-    ground = ground_candidates(db)
-    paths = db.global_trajectories().astype(float)
-    times = window_times(db.window_frames, db.window_length, db.fps).astype(float)
+@pytest.mark.parametrize("frames", [None, 35])
+def test_ground_times_are_each_windows_frame_times_resampled_with_its_path(db, frames):
+    ground = ground_candidates(db, frames)
+    length = frames or db.window_length
+    paths = prefixes(db, length)
+    times = window_times(np.minimum(db.window_frames, length), length, db.fps).astype(float)
     for w in np.random.default_rng(1).choice(db.n_windows, 40, replace=False):
-        expected = resample_by(np.column_stack([paths[w], times[w]]), N, 2)[:, 2]
-        np.testing.assert_allclose(ground.times[ground.row_of[w]], expected, atol=1e-5)
-        assert ground.times[ground.row_of[w], -1] == pytest.approx((db.window_frames[w] - 1) / db.fps, abs=1e-5)
+        expected = resample_by(np.column_stack([paths[w], times[w]]), N, 2)
+        np.testing.assert_allclose(ground.points[ground.row_of[w]], expected[:, :2], atol=1e-5)
+        np.testing.assert_allclose(ground.times[ground.row_of[w]], expected[:, 2], atol=1e-5)
+        last = min(length, db.window_frames[w]) - 1
+        assert ground.times[ground.row_of[w], -1] == pytest.approx(last / db.fps, abs=1e-5)
 
 
 @pytest.mark.parametrize("limb", LIMBS)

@@ -1,5 +1,5 @@
-"""A timed stroke's match lasts what the pen drew: each window's best beginning, its frames, shadow and
-pace, and a design of that body composed, queried on, saved and exported for those frames alone."""
+"""A timed stroke's match lasts what the pen drew: each window's beginning of that length, its frames,
+shadow and pace, and a design of that body composed, queried on, saved and exported for those frames alone."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ from dualmotion.compose import Design, compose
 from dualmotion.errors import CompositionError
 from dualmotion.io import read_bvh
 from dualmotion.motion.mass import centre_of_mass
-from dualmotion.retrieval import query_global, query_local
-from dualmotion.retrieval.trim import SHORTEST
+from dualmotion.retrieval import index, query_global, query_local
+from dualmotion.retrieval.trim import SHORTEST, lasting
 from dualmotion.sketch import Orbit, local_camera
 
 CAMERA = Orbit(target=[0.0, 0.0, 2.0], azimuth=0.3, elevation=0.9, distance=9.0).camera(1280, 800)
@@ -40,17 +40,29 @@ def test_a_short_timed_stroke_gets_motions_as_long_and_as_fast_as_drawn(db, spac
         assert match.frames == db.window_frames[db.window_index(match.window)]
 
 
-def test_a_stroke_traced_over_a_windows_beginning_at_its_pace_keeps_that_beginning(db):
+@pytest.mark.parametrize("frames", [42, 41, 43])
+def test_a_stroke_traced_over_a_windows_beginning_at_its_pace_gets_beginnings_as_long(db, frames):
     w = db.window_index("16_15@0")
-    path = db.global_trajectories()[w].astype(float)[:41]  # its first 41 frames
+    path = db.global_trajectories()[w].astype(float)[:frames]  # its first frames
     ground = np.column_stack([path[:, 0], np.zeros(len(path)), path[:, 1]])
     points = CAMERA.project(ground)[0]
     matches = query_global(db, points, CAMERA, "ground", k=5, times=np.arange(len(path)) / db.fps)
-    # Among walks as close as its own (within the 64 samples' spacing along the whole window's path).
-    (own,) = [m for m in matches if m.window == "16_15@0"]
-    assert abs(own.frames - 41) <= 2 and own.distance < 0.05
-    steps = np.linalg.norm(np.diff(path, axis=0), axis=1).sum()
-    assert own.speed == pytest.approx(steps * db.fps / 40, rel=0.05)
+    # Every match is a window's first 42 frames (the length of the series nearest 41 to 43), a walk.
+    assert lasting(db, (frames - 1) / db.fps) == 42
+    assert [m.frames for m in matches] == [42] * 5
+    assert all(abs(m.speed - 1.3) < 0.3 for m in matches), matches
+    if frames == 42:  # drawn over as many frames as it is matched by: its own beginning, to the float32
+        own = matches[0]
+        assert own.window == "16_15@0" and own.distance < 1e-5
+        steps = np.linalg.norm(np.diff(path, axis=0), axis=1).sum()
+        assert own.speed == pytest.approx(steps * db.fps / 41, rel=1e-5)
+
+
+def test_a_beginning_is_as_long_as_the_pen_drew_to_within_a_twentieth(db):
+    for seconds in np.linspace(0.3, 3.2, 300):
+        frames = lasting(db, seconds) or db.window_length
+        assert abs(frames / (seconds * db.fps + 1) - 1) <= 0.05 or frames == db.window_length
+    assert lasting(db, 0.05) == SHORTEST and lasting(db, 3.3) is None and lasting(db, 30.0) is None
 
 
 def test_a_body_of_a_windows_first_frames_composes_and_is_queried_on_as_those_frames(db):
@@ -141,3 +153,15 @@ def test_a_trimmed_shadow_is_the_motion_its_choice_composes(db, space):
         rows = np.arange(db.window_length) * db.window_frames[w] // db.window_length
         expected = CAMERA.project(com[rows[rows < match.frames]])[0]
         assert np.abs(expected - match.polyline).max() < 0.5, match.window  # the stored centre of mass is float32
+
+
+def test_the_indexes_of_beginnings_kept_are_the_last_used(db):
+    lengths = [10, 11, 12, 13, 14, 15, 16, 17, 18]
+    first = index.global_candidates(db, lengths[0])
+    for frames in lengths:
+        index.global_candidates(db, frames)
+        assert index.global_candidates(db, lengths[0]) is first  # used again: kept
+    kept = [key for key in index._kept[db] if isinstance(key, tuple) and key[1] is not None]
+    assert len(kept) == index.BEGINNINGS and ("global", lengths[0]) in kept
+    assert ("global", lengths[1]) not in kept  # the least recently used went
+    assert index.global_candidates(db) is index.global_candidates(db)  # whole windows are always kept

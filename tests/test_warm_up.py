@@ -11,6 +11,6 @@ def test_warm_up_builds_every_index_a_first_query_reads():
     db = Database.open_default()  # an object of its own: nothing built for it yet
     assert db not in index._kept
     warm_up(db)
-    assert {"global", "ground", *LIMBS} <= set(index._kept[db])
+    assert {("global", None), ("ground", None), *LIMBS} <= set(index._kept[db])
     frames = kept._kept[db]["chain frames"]
     assert {limb for limb, _ in frames} == set(LIMBS)

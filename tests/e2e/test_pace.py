@@ -46,7 +46,7 @@ def test_the_same_shape_drawn_slowly_and_quickly_brings_a_walk_and_a_run(browser
     assert first_slow["speed"] < 1.8 < 2.4 < first_fast["speed"], (first_slow, first_fast)
     for text, match in ((slow_caption, first_slow), (fast_caption, first_fast)):
         assert text.startswith("Chosen: ") and f"{match['speed']:.1f} m/s" in text, text
-    # Each body lasts what the pen drew (its window's best beginning), and the player plays those frames.
+    # Each body lasts what the pen drew (its window's first frames), and the player plays those frames.
     fps = server.get("api/info").json()["fps"]
     for body, seconds in ((slow, slow_seconds), (fast, fast_seconds)):
         assert body["frames"] == body["matches"][0]["frames"]

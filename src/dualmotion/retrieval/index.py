@@ -17,6 +17,7 @@ gives the layouts.
 
 from __future__ import annotations
 
+import threading
 import weakref
 from dataclasses import dataclass
 
@@ -32,8 +33,12 @@ from dualmotion.retrieval.turn import heading_of
 
 # Windows per leaf: small leaves bound tightly, large ones are few to scan.
 LEAF = 32
+# Indexes of windows' first frames kept per database (retrieval.trim: one for each length a timed
+# stroke is matched to, of 30 from a whole window's down; on the ground about 7 MB each, 0.2 s to build).
+BEGINNINGS = 8
 
 _kept: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_lock = threading.Lock()
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,9 +62,10 @@ class Candidates:
     row_of: np.ndarray
 
 
-def global_candidates(db) -> Candidates:
-    """Every window's ground path of the centre of mass from the origin, ``(W, L, 2)``, seen through a camera."""
-    return _kept_for(db, "global", lambda: _projected(db.global_trajectories(), _times(db)))
+def global_candidates(db, frames: int | None = None) -> Candidates:
+    """Every window's ground path of the centre of mass from the origin, ``(W, L, 2)``, seen through a camera;
+    with ``frames``, of its first ``frames`` (:mod:`dualmotion.retrieval.trim`)."""
+    return _kept_for(db, ("global", frames), lambda: _projected(db.global_trajectories(frames), _times(db, frames)))
 
 
 def limb_candidates(db, limb: str) -> Candidates:
@@ -85,38 +91,42 @@ def world_limb_candidates(db, limb: str) -> Candidates:
     return _kept_for(db, "world " + limb, build)
 
 
-def ground_candidates(db) -> Candidates:
+def ground_candidates(db, frames: int | None = None) -> Candidates:
     """Centre-of-mass paths resampled to ``N_SAMPLES`` points in metres, each from the origin, and
-    the time each sample is reached: the ground space's camera-independent index."""
+    the time each sample is reached: the ground space's camera-independent index; with ``frames``, of
+    each window's first ``frames`` (:mod:`dualmotion.retrieval.trim`)."""
 
     def build():
-        paths = db.global_trajectories()
-        timed = resample_all(np.concatenate([paths, _times(db, paths.shape[1])[..., None]], axis=2), N_SAMPLES, 2)
+        paths = db.global_trajectories(frames)
+        timed = resample_all(np.concatenate([paths, _times(db, frames)[..., None]], axis=2), N_SAMPLES, 2)
         # The kernels read float32 curves: every derived figure comes from those exact values.
         points = np.ascontiguousarray(timed[..., :2], dtype=np.float32)
         times = np.ascontiguousarray(timed[..., 2], dtype=np.float32)
         curves = points.astype(float)
         headings = _headings(curves)
         # R_y(-heading) on the ground's (x, z): each path turned to head along +Z.
+        # (Axis by axis: numpy reduces and multiplies a last axis of two slowly, 15 ms a step here.)
         undo = yaw_rotation(-headings).as_matrix()[:, [0, 2]][:, :, [0, 2]]
-        turned = np.einsum("wij,wtj->wti", undo, curves)
-        radii = np.linalg.norm(curves, axis=2).max(axis=1)
+        x, z = curves[..., 0], curves[..., 1]
+        turned = np.stack([undo[:, 0, :1] * x + undo[:, 0, 1:] * z, undo[:, 1, :1] * x + undo[:, 1, 1:] * z], axis=2)
+        radii = np.sqrt(x * x + z * z).max(axis=1)
         quantities = np.column_stack([turned[:, -1], curves[:, -1], _box(turned), _box(curves), radii, times[:, -1]])
         return _leafed(points, times, np.repeat(quantities, 2, axis=1), np.column_stack([turned[:, -1], radii]))
 
-    return _kept_for(db, "ground", build)
+    return _kept_for(db, ("ground", frames), build)
 
 
-def _times(db, length: int | None = None) -> np.ndarray:
-    """Every window's times, ``length`` (default the database's ``window_length``) rows each."""
-    return window_times(db.window_frames, length or db.window_length, db.fps)
+def _times(db, frames: int | None = None) -> np.ndarray:
+    """Every window's times, a row for each of ``db.window_rows(frames)``."""
+    length = frames or db.window_length
+    return window_times(np.minimum(db.window_frames, length), length, db.fps)
 
 
 def _projected(paths: np.ndarray, times: np.ndarray) -> Candidates:
     points = np.ascontiguousarray(paths, dtype=np.float32)
     spatial = points if points.shape[2] == 3 else np.insert(points, 1, 0.0, axis=2)  # ground paths: y = 0
     first, last = spatial[:, 0].astype(float), spatial[:, -1].astype(float)
-    box = np.stack([spatial.min(axis=1), spatial.max(axis=1)], axis=2).reshape(len(points), 6).astype(float)
+    box = np.column_stack([f(spatial[..., d], axis=1) for d in range(3) for f in (np.min, np.max)]).astype(float)
     duration = np.repeat(times[:, -1:].astype(float), 2, axis=1)
     features = np.hstack([np.repeat(first, 2, axis=1), np.repeat(last, 2, axis=1), box, duration])
     return _leafed(points, times, features, np.hstack([first, last]))
@@ -170,7 +180,9 @@ def kd_order(keys: np.ndarray) -> np.ndarray:
 
 
 def _box(curves: np.ndarray) -> np.ndarray:
-    return np.hstack([curves.min(axis=1), curves.max(axis=1)])
+    """``(W, 2 D)`` each curve's lowest coordinates, then its highest."""
+    axes = range(curves.shape[2])
+    return np.column_stack([curves[..., d].min(axis=1) for d in axes] + [curves[..., d].max(axis=1) for d in axes])
 
 
 @njit(cache=True)
@@ -186,8 +198,22 @@ def _check_limb(limb: str) -> None:
         raise DatabaseError(f"unknown limb {limb!r}: choose one of {', '.join(LIMBS)}")
 
 
-def _kept_for(db, key: str, build):
+def _kept_for(db, key, build):
+    """What ``build`` gives, kept with ``db`` under ``key``; of the indexes of windows' beginnings
+    (a key ``(space, frames)``), the ``BEGINNINGS`` used last. Queries run in the server's threads:
+    two may build the same index at once, and the first kept is the one both use."""
     kept = _kept.setdefault(db, {})
-    if key not in kept:
-        kept[key] = build()
-    return kept[key]
+    with _lock:
+        found = kept.get(key)
+    if found is None:
+        found = build()
+    with _lock:
+        found = kept.setdefault(key, found)
+        if isinstance(key, tuple) and key[1] is not None:
+            recent = kept.setdefault("beginnings", [])
+            if key in recent:
+                recent.remove(key)
+            recent.append(key)
+            while len(recent) > BEGINNINGS:
+                kept.pop(recent.pop(0), None)
+    return found

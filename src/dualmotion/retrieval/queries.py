@@ -20,7 +20,7 @@ Whatever the space, stroke and candidates are resampled by arc length to
 Every query takes the stroke's ``times`` (seconds, one per point): the
 distance then weighs how long each candidate takes and where it is fast or
 slow (:mod:`dualmotion.retrieval.timing`), and a global match lasts what the
-pen drew (its window's best beginning: :mod:`dualmotion.retrieval.trim`).
+pen drew (its window's beginning of that length: :mod:`dualmotion.retrieval.trim`).
 And ``words``: only windows of clips whose description has one of them are
 candidates (:mod:`dualmotion.retrieval.words`). Either way the top k stay exact.
 """
@@ -45,7 +45,7 @@ from dualmotion.retrieval.match import Match
 from dualmotion.retrieval.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke
 from dualmotion.retrieval.timing import pace_weight, timed_curve
-from dualmotion.retrieval.trim import kept_rows, prefix_stops
+from dualmotion.retrieval.trim import kept_rows, lasting, prefix_stops
 from dualmotion.retrieval.turn import heading_of
 from dualmotion.retrieval.words import matching_windows, restrict
 
@@ -77,12 +77,13 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
     start = placeable(camera.unproject_to_ground(stroke_px[:1]))[0]
     matrix = camera.view_projection @ placement_matrix(start)
     allowed = None if words is None else matching_windows(db, words)
-    trimmed = seconds is not None  # each window's best beginning, lasting what the pen drew (retrieval.trim)
-    partial = partial or trimmed
+    # A whole timed stroke is matched to each window's beginning lasting what the pen drew, a partial
+    # one to each window's best beginning (retrieval.trim).
+    frames = None if seconds is None or partial else lasting(db, float(seconds[-1]))
     if space == "screen":
         lam = pace_weight(stroke_px, seconds)
         stroke, query = timed_curve(stroke_px, seconds, N_SAMPLES, lam), projection_query(matrix, camera)
-        searched = among(global_candidates(db), allowed)
+        searched = among(global_candidates(db, frames), allowed)
         found, distances = _search(searched, True, query, stroke, lam, k, partial)
         yaws = np.zeros(len(found))
     else:
@@ -90,11 +91,14 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
         lam = pace_weight(path, seconds)
         stroke = timed_curve(path, seconds, N_SAMPLES, lam)
         query = ground_query(stroke, partial, turn)
-        searched = among(ground_candidates(db), allowed)
+        searched = among(ground_candidates(db, frames), allowed)
         found, distances = _search(searched, False, query, stroke, lam, k, partial)
         yaws = np.array([ground_yaw(searched.points[searched.row_of[w]], query) for w in found])
     placements = [{"translation": [float(start[0]), 0.0, float(start[2])], "yaw": float(yaw)} for yaw in yaws]
-    stops = prefix_stops(db, searched, found, stroke, query, space == "screen", lam) if trimmed else None
+    stops = None
+    if seconds is not None:
+        stops = (prefix_stops(db, searched, found, stroke, query, space == "screen", lam) if partial else
+                 np.minimum(db.window_frames[found], frames or db.window_length))
     shown = global_candidates(db)
     rows = None if stops is None else kept_rows(db, found, stops)
     polylines = _polylines(shown, found, matrix, camera, yaws if space == "ground" else None, rows)

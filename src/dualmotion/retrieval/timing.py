@@ -14,9 +14,11 @@ size per second of it, whatever the zoom or the pace. (The size, not the length:
 and forth draws a long stroke in a small space, and the path distance scales with the space.) The
 path distance and the timing distance are the two
 sides of that right angle, and ``TIME_WEIGHT`` the one weight between them. Coupled ends say how
-long the candidate takes to cover the path (a whole stroke's last point pairs with a window's last
-frame), coupled points along the way where it is fast or slow, and a partial stroke's best prefix is
-the one the candidate reaches at the pen's time. The path alone never costs more than this, so
+long the candidate takes to cover the path (a whole stroke's last point pairs with the last frame of
+the beginning of the window it is matched to, which lasts what the pen drew to within 5 %,
+:mod:`~dualmotion.retrieval.trim`: so where that frame is says how far the candidate gets in the
+pen's time), coupled points along the way where it is fast or slow, and a partial stroke's best
+prefix is the one the candidate reaches at the pen's time. The path alone never costs more than this, so
 every lower bound of the search still holds and its top k stay exact for the combined distance.
 Without times λ is 0 and the curves keep two coordinates: the distance of an untimed stroke, to the bit.
 
@@ -29,7 +31,10 @@ Without times λ is 0 and the curves keep two coordinates: the distance of an un
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from dualmotion.errors import StrokeError
 from dualmotion.sketch.stroke import resample, resample_by
@@ -45,8 +50,20 @@ def pace_weight(stroke: np.ndarray, times: np.ndarray | None) -> float:
     box) ÷ its duration (0 without times)."""
     if times is None:
         return 0.0
-    size = float(np.linalg.norm(np.ptp(stroke, axis=0)))
-    return TIME_WEIGHT * size / float(times[-1] - times[0])
+    return TIME_WEIGHT * _diagonal(np.ascontiguousarray(stroke, dtype=float)) / float(times[-1] - times[0])
+
+
+@njit(cache=True)
+def _diagonal(points):
+    """The diagonal of the box of ``points (M, D)`` (a kernel: numpy's reductions on a short stroke
+    cost more to call than to run)."""
+    squared = 0.0
+    for d in range(points.shape[1]):
+        low, high = points[0, d], points[0, d]
+        for i in range(1, points.shape[0]):
+            low, high = min(low, points[i, d]), max(high, points[i, d])
+        squared += (high - low) ** 2
+    return math.sqrt(squared)
 
 
 def timed_curve(stroke: np.ndarray, times: np.ndarray | None, n: int, lam: float) -> np.ndarray:
