@@ -81,9 +81,27 @@ def _findings(db: Database, references: list[Reference], trials: list[Trial], ov
         f"- **The body is shared.** The global stroke found the true body window first in "
         f"{overall['global_top1']:.0%} of designs (top 5: {overall['global_top5']:.0%}); a wrong body adds the "
         "same error to both interfaces, which cancels in the paired test but dilutes the means, most in the "
-        "position error, which includes where the character goes.",
+        "position error, which includes where the character goes." + _pen_time(trials),
         *own_body,
     ])
+
+
+def _pen_time(trials: list[Trial]) -> str:
+    """What the pen's time does to the body's recall: a timed match lasts what the pen drew, so a body
+    drawn faster than the reference (or stopped short) asks for a motion faster than it."""
+    designs = [t for t in trials if t.interface == INTERFACES[0] and not np.isnan(t.drawn_ratio)]
+    if not designs:
+        return ""
+    groups = (("under 0.9 of the reference's time", lambda r: r < 0.9),
+              ("within a tenth of it", lambda r: 0.9 <= r <= 1.1), ("over 1.1", lambda r: r > 1.1))
+    shares = []
+    for name, within in groups:
+        ranks = [t.body_rank for t in designs if within(t.drawn_ratio)]
+        if ranks:
+            shares.append(f"{name} {np.mean([0 < r <= 5 for r in ranks]):.0%} ({len(ranks)})")
+    return (" A timed match lasts what the pen drew, so a body stroke drawn faster than the reference moved, "
+            "or stopped short, asks for a faster motion than it: the true body is among the five for strokes "
+            "drawn in " + ", ".join(shares) + " (designs in brackets).")
 
 
 def _own_body(references: list[Reference], trials: list[Trial]) -> float:

@@ -84,6 +84,7 @@ class Trial:
     outside_frames: int  # of those, frames whose centre of mass is outside the planted feet's hull
     body_supported_frames: int  # the same for the chosen body alone
     body_outside_frames: int
+    drawn_ratio: float  # how long the pen drew the body's stroke over the reference lasts (nan: untimed)
 
 
 def run_study(db: Database, references: list[Reference], users: int = 14, seed: int = 0,
@@ -113,6 +114,7 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
     body_word, limb_word = ([w] for w in reference.recipe.words) if words else (None, None)
     points, times = _stroke(view, ground, rng, noise, timed, db.fps)
     bodies = query_global(db, points, view, space="screen", k=K, times=times, words=body_word)
+    drawn_ratio = np.nan if times is None else float(np.ptp(times)) * db.fps / (reference.motion.n_frames - 1)
     body = pick_shadow(bodies, view.project(ground)[0], reference.motion.n_frames)
 
     # Both interfaces judge limb windows as they will move on the chosen body, and the user
@@ -145,7 +147,7 @@ def _design(db: Database, reference: Reference, user: int, rng: np.random.Genera
                             _rank(bodies, reference.design.global_window), _rank(limbs, reference.limb_window),
                             _near_rank(limbs, reference.limb_window), _rank(on_truth, reference.limb_window),
                             errors.euler_mse, errors.geodesic_deg, errors.position_m,
-                            *outside_frames(motion, profile)[::-1], *body_balance))
+                            *outside_frames(motion, profile)[::-1], *body_balance, drawn_ratio))
     return trials
 
 
