@@ -82,7 +82,7 @@ def window_times(frames: np.ndarray, length: int, fps: float) -> np.ndarray:
     frame (a short window's frames at an even pace, as
     :meth:`~dualmotion.database.Database.window_rows` lists them).
 
-    >>> window_times(np.array([100, 50]), 4, 30.0).round(3).tolist()
+    >>> window_times(np.array([100, 50]), 4, 30.0).astype(float).round(3).tolist()
     [[0.0, 0.833, 1.667, 2.5], [0.0, 0.4, 0.833, 1.233]]
     """
     steps = np.arange(length) * np.asarray(frames, np.int64)[:, None] // length
