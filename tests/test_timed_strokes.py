@@ -157,24 +157,27 @@ def test_timed_global_equals_brute_force(db, seed, space):
         points, seconds = points[:50], seconds[:50]
     stroke_px, clean = clean_timed_stroke(points, seconds)
     matches = query_global(db, points, camera, space, 5, partial, times=seconds)
-    # A whole timed stroke is matched whole to each window's first frames, as many as the pen drew
-    # (to within a tenth), a partial one to each window's best beginning (retrieval.trim).
-    frames = None if partial else lasting(db, clean[-1])
-    assert partial or frames is not None  # the stroke is drawn in less than a window's time
+    # Whole or being drawn, a timed stroke is matched whole to each window's first frames, as many as
+    # the pen drew (to within a twentieth: retrieval.trim).
+    frames = lasting(db, clean[-1])
+    assert frames is not None  # the stroke is drawn in less than a window's time
     if space == "ground":
         path = camera.unproject_to_ground(stroke_px)[:, [0, 2]]
         lam = weight(path, clean)
-        assert_same(db, matches, ground_distances(db, timed(path, clean, lam), lam, partial, frames), 5)
+        assert_same(db, matches, ground_distances(db, timed(path, clean, lam), lam, False, frames), 5)
     else:
         lam = weight(stroke_px, clean)
         start = camera.unproject_to_ground(stroke_px[:1])[0]
-        length = frames or db.window_length
-        paths = prefixes(db, length)
-        pixels, front = projected(on_ground(paths.astype(float)) + start, camera)
-        times = window_times(np.minimum(db.window_frames, length), length, db.fps)
-        assert_same(db, matches, distances(timed(stroke_px, clean, lam), pixels, front, times, lam, partial), 5)
-    kept = np.minimum([db.window_frames[db.window_index(m.window)] for m in matches], frames or db.window_length)
-    assert partial or [m.frames for m in matches] == kept.tolist()
+        pixels, front = projected(on_ground(prefixes(db, frames)) + start, camera)
+        times = window_times(np.minimum(db.window_frames, frames), frames, db.fps)
+        assert_same(db, matches, distances(timed(stroke_px, clean, lam), pixels, front, times, lam, False), 5)
+    kept = np.minimum([db.window_frames[db.window_index(m.window)] for m in matches], frames)
+    assert [m.frames for m in matches] == kept.tolist()
+    # While drawing, the shadows are what lifting the pen there gives.
+    other = query_global(db, points, camera, space, 5, not partial, times=seconds)
+    assert [(m.window, m.distance, m.frames, m.speed) for m in other] == \
+        [(m.window, m.distance, m.frames, m.speed) for m in matches]
+    assert all(np.array_equal(a.polyline, b.polyline) for a, b in zip(matches, other))
 
 
 def prefixes(db, frames: int) -> np.ndarray:

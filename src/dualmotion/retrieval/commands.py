@@ -51,7 +51,8 @@ def register(subparsers) -> None:
                        help="with --design: the design frames the limb's stroke covers, STOP exclusive "
                             "(default: all of them)")
     query.add_argument("--partial", action="store_true",
-                       help="match the stroke to the best beginning of each trajectory (a stroke being drawn)")
+                       help="match the stroke to the best beginning of each trajectory (a stroke being drawn; "
+                            "a timed global stroke is matched to beginnings as long as drawn either way)")
     query.add_argument("--stroke", type=Path, required=True, metavar="STROKE.json",
                        help='{"points": [[x, y], ...], "times": [seconds, ...] (optional), "camera": {...}}')
     query.add_argument("--time-scale", type=float, default=1.0, metavar="X",

@@ -45,7 +45,7 @@ from dualmotion.retrieval.match import Match
 from dualmotion.retrieval.search import search
 from dualmotion.sketch.stroke import N_SAMPLES, clean_timed_stroke
 from dualmotion.retrieval.timing import pace_weight, timed_curve
-from dualmotion.retrieval.trim import kept_rows, lasting, prefix_stops
+from dualmotion.retrieval.trim import kept_rows, lasting
 from dualmotion.retrieval.turn import heading_of
 from dualmotion.retrieval.words import matching_windows, restrict
 
@@ -61,7 +61,8 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
 
     ``points_px (M, 2)`` canvas pixels drawn under ``camera``, optionally at
     ``times (M,)`` seconds; ``partial`` matches the stroke to the best
-    beginning of each path (shadows while drawing); ``turn`` (ground space
+    beginning of each path (shadows while drawing; a timed stroke is matched
+    to beginnings lasting what the pen drew so far, whole or not); ``turn`` (ground space
     only) turns candidates to the stroke; ``words`` keeps the windows of clips
     described by one of them. Each match's placement puts the window where
     the stroke starts.
@@ -77,9 +78,10 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
     start = placeable(camera.unproject_to_ground(stroke_px[:1]))[0]
     matrix = camera.view_projection @ placement_matrix(start)
     allowed = None if words is None else matching_windows(db, words)
-    # A whole timed stroke is matched to each window's beginning lasting what the pen drew, a partial
-    # one to each window's best beginning (retrieval.trim).
-    frames = None if seconds is None or partial else lasting(db, float(seconds[-1]))
+    # A timed stroke, whole or being drawn, is matched whole to each window's beginning lasting what the
+    # pen drew so far (retrieval.trim).
+    frames = None if seconds is None else lasting(db, float(seconds[-1]))
+    partial = partial and seconds is None
     if space == "screen":
         lam = pace_weight(stroke_px, seconds)
         stroke, query = timed_curve(stroke_px, seconds, N_SAMPLES, lam), projection_query(matrix, camera)
@@ -95,10 +97,7 @@ def query_global(db, points_px: np.ndarray, camera: Camera, space: str = "screen
         found, distances = _search(searched, False, query, stroke, lam, k, partial)
         yaws = np.array([ground_yaw(searched.points[searched.row_of[w]], query) for w in found])
     placements = [{"translation": [float(start[0]), 0.0, float(start[2])], "yaw": float(yaw)} for yaw in yaws]
-    stops = None
-    if seconds is not None:
-        stops = (prefix_stops(db, searched, found, stroke, query, space == "screen", lam) if partial else
-                 np.minimum(db.window_frames[found], frames or db.window_length))
+    stops = None if seconds is None else np.minimum(db.window_frames[found], frames or db.window_length)
     shown = global_candidates(db)
     rows = None if stops is None else kept_rows(db, found, stops)
     polylines = _polylines(shown, found, matrix, camera, yaws if space == "ground" else None, rows)

@@ -12,12 +12,12 @@ within 5 % of that time; its shadow, its pace and the motion chosen are those fr
 the beginning's last frame pairs with the pen's last point, so its path's end bounds the search as a
 whole window's does, and a timed query costs what an untimed one does.
 
-A stroke being drawn (partial) is matched to each window's best beginning, the one the window reaches
-at the pen's time (the partial distance, whose top k the search gives exactly), and each match keeps
-the frames up to where that beginning ends (:func:`prefix_stops`).
+A stroke being drawn is matched the same way, to beginnings lasting what the pen drew so far: the
+shadows while drawing are what the pen would get were it lifted there, and they cost what whole
+strokes do (the partial search's bounds cannot use where a window ends: 4.5-5.5 ms a query, against
+0.9 ms).
 
->>> frames = lasting(db, 1.2)                                                                # doctest: +SKIP
->>> stops = prefix_stops(db, candidates, found, stroke, query, project=False, lam=lam)       # doctest: +SKIP
+>>> frames = lasting(db, 1.2)  # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -27,11 +27,6 @@ import functools
 import math
 
 import numpy as np
-
-from dualmotion.retrieval.candidates import candidate_curve
-from dualmotion.retrieval.frechet import best_prefix
-from dualmotion.retrieval.index import Candidates
-from dualmotion.sketch.stroke import N_SAMPLES
 
 SHORTEST = 10  # frames: a trimmed body, or a sequence's segment, lasts at least a third of a second
 STEP = 1.1  # the beginnings' lengths: a whole window's, a tenth less each, down to SHORTEST frames
@@ -61,20 +56,6 @@ def _lengths(whole: int) -> tuple[int, ...]:
     while lengths[-1] > SHORTEST:
         lengths.append(max(SHORTEST, min(lengths[-1] - 1, math.ceil(lengths[-1] / STEP))))
     return tuple(reversed(lengths))
-
-
-def prefix_stops(db, candidates: Candidates, found: np.ndarray, stroke: np.ndarray, query: np.ndarray,
-                 project: bool, lam: float) -> np.ndarray:
-    """``(k,)`` for each of the ``found`` windows, how many of its frames its best beginning for the timed
-    partial ``stroke`` (the query's curve, ``lam`` × seconds its last coordinate) lasts: up to the frame
-    its last point is reached at (the curve's time there), at least ``SHORTEST``, at most all of them."""
-    stops = []
-    for w in found.tolist():
-        curve = candidate_curve(candidates.points, candidates.times, candidates.row_of[w], project, query,
-                                N_SAMPLES, lam)
-        _, j = best_prefix(stroke, curve)
-        stops.append(int(round(curve[j, -1] / lam * db.fps)) + 1)
-    return np.clip(stops, SHORTEST, db.window_frames[found]).astype(np.int64)
 
 
 def kept_rows(db, found: np.ndarray, stops: np.ndarray) -> np.ndarray:
