@@ -34,7 +34,7 @@ from dualmotion.retrieval.turn import heading_of
 # Windows per leaf: small leaves bound tightly, large ones are few to scan.
 LEAF = 32
 # Indexes of windows' first frames kept per database (retrieval.trim: one for each length a timed
-# stroke is matched to, of 30 from a whole window's down; on the ground about 7 MB each, 0.2 s to build).
+# stroke is matched to, of 30 from a whole window's down; 2-9 MB each, 20-50 ms to build).
 BEGINNINGS = 8
 
 _kept: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -202,8 +202,8 @@ def _kept_for(db, key, build):
     """What ``build`` gives, kept with ``db`` under ``key``; of the indexes of windows' beginnings
     (a key ``(space, frames)``), the ``BEGINNINGS`` used last. Queries run in the server's threads:
     two may build the same index at once, and the first kept is the one both use."""
-    kept = _kept.setdefault(db, {})
     with _lock:
+        kept = _kept.setdefault(db, {})
         found = kept.get(key)
     if found is None:
         found = build()

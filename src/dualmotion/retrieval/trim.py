@@ -4,8 +4,8 @@ A window lasts what it lasts (``window_length`` frames, or all of a shorter clip
 less time asks for less of it, and matched whole against the window it comes back slower than drawn.
 (Strokes over the first 35-70 % of a window's path, drawn at its pace with the study's noise, seeds
 0 and 1, 80 strokes each: best matches within 30 % of that pace for 24-38 % of walks and 77-81 % of
-runs when matched whole, lasting 1.4-1.9 times as long as drawn (medians).) So a whole timed stroke
-is matched whole to each window's beginning that lasts as long as the pen drew: :func:`lasting`
+runs when matched whole, lasting 1.4-1.9 times as long as drawn (medians); matched by beginnings
+as long as drawn, for 85-88 % and 88-92 %, lasting 0.99-1.01 times.) So a timed stroke is matched whole to each window's beginning that lasts as long as the pen drew: :func:`lasting`
 frames, the pen's frames rounded to a series of lengths a tenth apart, so that one index of beginnings
 (:func:`~dualmotion.retrieval.index.global_candidates` with ``frames``) serves every stroke drawn
 within 5 % of that time; its shadow, its pace and the motion chosen are those frames'. Matched whole,
@@ -33,7 +33,7 @@ STEP = 1.1  # the beginnings' lengths: a whole window's, a tenth less each, down
 
 
 def lasting(db, seconds: float) -> int | None:
-    """How many frames of each window a whole stroke drawn in ``seconds`` is matched to: of the
+    """How many frames of each window a stroke drawn in ``seconds`` is matched to: of the
     lengths from ``db.window_length`` down to ``SHORTEST`` a tenth apart (:func:`_lengths`), the one
     nearest (by ratio) the frames the pen drew; None for a whole window.
 
