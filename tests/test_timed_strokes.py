@@ -116,6 +116,12 @@ def test_bad_times_are_refused_naming_the_field_and_the_first_bad_index(times, m
         clean_timed_stroke([[0, 0], [10, 0], [20, 5]], times)
 
 
+@pytest.mark.parametrize("points", [[[5, 5]], [[5, 5], [5, 5]]])
+def test_a_timed_stroke_of_one_place_is_refused_as_an_untimed_one_is(points):
+    with pytest.raises(StrokeError, match="at least 2 distinct points, got 1"):
+        clean_timed_stroke(points, [0.1 * i for i in range(len(points))])
+
+
 def test_times_start_when_the_pen_first_moves_and_follow_the_points_kept():
     stroke, seconds = clean_timed_stroke([[5, 5], [5, 5], [5, 5], [9, 5], [9, 5], [12, 5]],
                                          [10.0, 10.2, 10.4, 10.5, 10.6, 11.0])

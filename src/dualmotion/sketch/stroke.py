@@ -52,10 +52,8 @@ def clean_timed_stroke(points: np.ndarray, times=None) -> tuple[np.ndarray, np.n
     moved = np.ones(len(stroke), dtype=bool)
     moved[1:] = (stroke[1:] != stroke[:-1]).any(axis=1)
     if seconds is not None:
-        still = seconds[np.argmax(moved[1:])]  # the time of the last point before the pen first moves
-        seconds = seconds[moved]
-        seconds[0] = still
-        seconds -= still
+        still = np.argmax(np.append(moved[1:], True))  # the last point before the pen first moves
+        seconds = np.concatenate([[seconds[still]], seconds[1:][moved[1:]]]) - seconds[still]
     stroke = stroke[moved]
     if len(stroke) < 2:
         raise StrokeError(f"a stroke needs at least 2 distinct points, got {len(stroke)}")
